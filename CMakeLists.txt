@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.25)
+project(reachcast VERSION 0.1.0 LANGUAGES CXX)
+
+option(REACHCAST_BUILD_TESTS "Build the test suite" ON)
+option(REACHCAST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(REACHCAST_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LBFGS REQUIRED IMPORTED_TARGET liblbfgs)
+
+set(REACHCAST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(REACHCAST_WARNINGS_AS_ERRORS)
+  list(APPEND REACHCAST_WARNINGS -Werror)
+endif()
+
+add_library(reachcast
+  # core
+  src/core/parallel.cpp
+  src/core/random.cpp
+  # model
+  src/model/human_model.cpp
+  src/model/kinematics.cpp
+)
+add_library(reachcast::reachcast ALIAS reachcast)
+target_compile_features(reachcast PUBLIC cxx_std_20)
+target_compile_options(reachcast PRIVATE ${REACHCAST_WARNINGS})
+target_include_directories(reachcast PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(reachcast
+  PUBLIC Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json PkgConfig::LBFGS)
+target_compile_definitions(reachcast PRIVATE
+  REACHCAST_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
+  REACHCAST_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models")
+find_package(Threads REQUIRED)
+target_link_libraries(reachcast PUBLIC Threads::Threads)
+
+add_executable(reachcast_cli apps/reachcast/main.cpp)
+set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
+target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
+target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)
+target_compile_definitions(reachcast_cli PRIVATE
+  REACHCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(REACHCAST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(REACHCAST_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# Install and export: find_package(reachcast) then link reachcast::reachcast.
+include(CMakePackageConfigHelpers)
+install(TARGETS reachcast EXPORT reachcastTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS reachcast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/reachcast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES models/human23.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/reachcast/models)
+install(EXPORT reachcastTargets NAMESPACE reachcast::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reachcast)
+configure_package_config_file(cmake/reachcastConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/reachcastConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reachcast)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/reachcastConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/reachcastConfig.cmake
+  ${PROJECT_BINARY_DIR}/reachcastConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reachcast)

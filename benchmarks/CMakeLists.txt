@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+function(reachcast_benchmark name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE reachcast benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE REACHCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+reachcast_benchmark(bm_kinematics)
