@@ -1,0 +1,46 @@
+#pragma once
+/// Primitive shapes with exact signed distances (negative inside).
+
+#include <string>
+
+#include "reachcast/core/types.hpp"
+
+namespace reachcast {
+
+/// A sphere: the predicted arm is a chain of these.
+struct Sphere {
+  Vector3 centre = Vector3::Zero();
+  double radius = 0.0;
+};
+
+/// A capsule: the segment a–b swept by a ball of `radius`.
+struct Capsule {
+  Vector3 a = Vector3::Zero(), b = Vector3::Zero();
+  double radius = 0.0;
+};
+
+enum class ShapeType { box, cylinder, sphere, capsule };
+/// "box", "cylinder", "sphere", "capsule".
+const char* to_string(ShapeType type);
+
+/// A static obstacle: a primitive placed in the world frame.
+/// box: `size` are the full extents along the local axes; cylinder: `radius`, `length` along the
+/// local z axis, centred; sphere: `radius`; capsule: `radius`, `length` of the inner segment
+/// along local z, centred.
+struct Obstacle {
+  std::string name;
+  ShapeType shape = ShapeType::box;
+  Vector3 size = Vector3::Zero();
+  double radius = 0.0;
+  double length = 0.0;
+  Vector3 position = Vector3::Zero();      ///< centre, world frame
+  Matrix3 rotation = Matrix3::Identity();  ///< local → world
+
+  /// Exact signed distance from a point to the surface (negative inside).
+  double signed_distance(const Vector3& point) const;
+};
+
+/// Exact signed distance between a point and a capsule's surface.
+double signed_distance(const Capsule& capsule, const Vector3& point);
+
+}  // namespace reachcast

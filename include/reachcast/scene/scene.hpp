@@ -1,0 +1,70 @@
+#pragma once
+/// The static scene (obstacles from a JSON file), the partner's body as capsules, the predicted
+/// arm as spheres, and the contact rule.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "reachcast/model/kinematics.hpp"
+#include "reachcast/scene/geometry.hpp"
+
+namespace reachcast {
+
+/// Static obstacles. Immutable after loading.
+class Scene {
+ public:
+  Scene() = default;
+  explicit Scene(std::vector<Obstacle> obstacles);
+  /// Reads the scene JSON (see docs/formats.md: "obstacles": [{name, shape, size | radius, length,
+  /// xyz, rpy}]). @throws InputError naming the file, the field path and what was expected.
+  static Scene load(const std::string& path);
+
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  bool empty() const { return obstacles_.empty(); }
+  /// Smallest signed distance from `point` to any obstacle, skipping obstacle `skip` (−1: none).
+  /// `nearest` (optional) receives the index of the closest obstacle (−1 if the scene is empty,
+  /// distance then +infinity).
+  double signed_distance(const Vector3& point, int skip = -1, int* nearest = nullptr) const;
+  /// Index of the obstacle whose surface is closest to `point` (−1 if empty): the obstacle that
+  /// "holds" a goal point, for the contact rule and for goal regions.
+  int nearest_obstacle(const Vector3& point) const;
+
+ private:
+  std::vector<Obstacle> obstacles_;
+};
+
+/// The partner's body as capsules: pelvis, torso, head (a capsule of zero length), upper arm
+/// (shoulder–elbow), forearm (elbow–wrist), hand (wrist–palm). Radii from the model's body
+/// dimensions. Right arm only: the left arm is not recorded.
+inline constexpr int kNumPartnerCapsules = 6;
+using PartnerBody = std::array<Capsule, kNumPartnerCapsules>;
+PartnerBody partner_body(const HumanModel& model, const KinematicsData& partner);
+
+/// Smallest signed distance from a point to the partner's body (capsule surfaces).
+double signed_distance(const PartnerBody& body, const Vector3& point);
+
+/// The predicted arm as spheres along the upper arm (shoulder→elbow), forearm (elbow→wrist) and
+/// hand (wrist→palm), each segment covered by spheres of its body radius spaced one radius apart,
+/// as the original's collision points (spacing ratio 1).
+struct ArmSphereLayout {
+  /// Number of spheres on each segment; fixed per model so a trajectory's spheres fit in one array.
+  int upper_arm = 0, forearm = 0, hand = 0;
+  int total() const { return upper_arm + forearm + hand; }
+  /// Index of the first hand sphere (spheres [first_hand(), total()) belong to the hand).
+  int first_hand() const { return upper_arm + forearm; }
+};
+/// Layout for the model's nominal segment lengths.
+ArmSphereLayout arm_sphere_layout(const HumanModel& model);
+/// Fills `spheres` (size layout.total()) from a forward-kinematics result.
+void arm_spheres(const HumanModel& model, const ArmSphereLayout& layout, const KinematicsData& fk,
+                 Sphere* spheres);
+
+/// Contact rule: people end their reaches touching the target, so the hand's spheres are not
+/// checked against the obstacle that holds the goal point during the last `window` seconds.
+struct ContactRule {
+  bool enabled = true;
+  double window = 0.2;  ///< seconds before the end of the motion
+};
+
+}  // namespace reachcast
