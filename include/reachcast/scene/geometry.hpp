@@ -40,7 +40,18 @@ struct Obstacle {
   double signed_distance(const Vector3& point) const;
 };
 
-/// Exact signed distance between a point and a capsule's surface.
+/// Exact signed distance between a point and a capsule's surface (a == b: a sphere).
 double signed_distance(const Capsule& capsule, const Vector3& point);
+
+/// Exact signed distance between a point and a sphere's surface.
+inline double signed_distance(const Sphere& sphere, const Vector3& point) {
+  return (point - sphere.centre).norm() - sphere.radius;
+}
+
+/// Distance from a point to the segment a–b (a == b allowed).
+double segment_distance(const Vector3& a, const Vector3& b, const Vector3& point);
+
+/// Rotation of URDF roll-pitch-yaw angles: R = Rz(yaw)·Ry(pitch)·Rx(roll), local → parent.
+Matrix3 rotation_from_rpy(double roll, double pitch, double yaw);
 
 }  // namespace reachcast

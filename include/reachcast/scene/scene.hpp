@@ -38,7 +38,16 @@ class Scene {
 /// (shoulder–elbow), forearm (elbow–wrist), hand (wrist–palm). Radii from the model's body
 /// dimensions. Right arm only: the left arm is not recorded.
 inline constexpr int kNumPartnerCapsules = 6;
+/// Index of each capsule in a PartnerBody.
+enum class PartnerPart : int { pelvis = 0, torso, head, upper_arm, forearm, hand };
 using PartnerBody = std::array<Capsule, kNumPartnerCapsules>;
+/// Capsules of the partner at the configuration whose forward kinematics is `partner`:
+/// - pelvis: centred on the pelvis point along the pelvis frame's z axis (world z, as the recorded
+///   PelvisRotX/Y are zero), inner length pelvis_length − 2·pelvis_radius clamped at 0 (so that
+///   the capsule is no taller than the model's cylinder; with the T-RO model a ball of 0.14 m);
+/// - torso: from the torso point along the torso frame's z axis for torso_length, torso_radius;
+/// - head: a ball of head_radius at torso point + torso_rotation · head_offset;
+/// - upper arm shoulder→elbow, forearm elbow→wrist, hand wrist→palm, with the arm radii.
 PartnerBody partner_body(const HumanModel& model, const KinematicsData& partner);
 
 /// Smallest signed distance from a point to the partner's body (capsule surfaces).
@@ -54,10 +63,16 @@ struct ArmSphereLayout {
   /// Index of the first hand sphere (spheres [first_hand(), total()) belong to the hand).
   int first_hand() const { return upper_arm + forearm; }
 };
-/// Layout for the model's nominal segment lengths.
+/// Layout for the model's nominal segment lengths: those of the resting posture's forward
+/// kinematics (shoulder–elbow, elbow–wrist, wrist–palm); a segment of nominal length L and body
+/// radius r gets ceil(L / r) + 1 spheres (at least 2), so the spacing is at most r.
 ArmSphereLayout arm_sphere_layout(const HumanModel& model);
-/// Fills `spheres` (size layout.total()) from a forward-kinematics result.
-void arm_spheres(const HumanModel& model, const ArmSphereLayout& layout, const KinematicsData& fk,
+/// Fills `spheres` (size layout.total(), caller-owned; no allocation) from a forward-kinematics
+/// result: each segment's spheres are spaced evenly from its start joint centre to its end joint
+/// centre, so they follow the segment lengths of that configuration.
+void arm_spheres(const HumanModel& model,
+                 const ArmSphereLayout& layout,
+                 const KinematicsData& fk,
                  Sphere* spheres);
 
 /// Contact rule: people end their reaches touching the target, so the hand's spheres are not
