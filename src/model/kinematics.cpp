@@ -2,12 +2,15 @@
 
 #include <cmath>
 
+#include "detail/fast_sincos.hpp"
+
 namespace reachcast {
 namespace {
 
 // R ← R · Rot_axis(angle) for a principal axis, by mixing two columns (no full 3×3 product).
 inline void rotate_about_axis(Matrix3& r, int axis, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
+  double s, c;
+  detail::fast_sincos(angle, &s, &c);
   const int a = (axis + 1) % 3, b = (axis + 2) % 3;  // x: (y, z); y: (z, x); z: (x, y)
   const Vector3 ca = r.col(a), cb = r.col(b);
   r.col(a) = c * ca + s * cb;
