@@ -1,0 +1,57 @@
+#pragma once
+/// The cost interface of Goal Set STOMP, so the planner does not depend on how costs are made,
+/// and a quadratic cost for tests and benchmarks.
+
+#include <memory>
+
+#include "reachcast/core/trajectory.hpp"
+#include "reachcast/core/types.hpp"
+
+namespace reachcast {
+
+/// Per-thread scratch of a TrajectoryCost (derive from it).
+class CostWorkspace {
+ public:
+  virtual ~CostWorkspace();
+};
+
+/// A trajectory cost with a per-waypoint decomposition (STOMP weights rollouts per time step).
+/// Implementations are immutable and thread-safe: all state of an evaluation lives in the
+/// workspace. STOMP adds no control cost of its own: a cost without smoothness terms should
+/// include one (e.g. QuadraticCost's acceleration term, or FeatureCost::control_weight).
+class TrajectoryCost {
+ public:
+  virtual ~TrajectoryCost();
+
+  /// Scratch for trajectories of `num_waypoints` waypoints.
+  virtual std::unique_ptr<CostWorkspace> make_workspace(int num_waypoints) const = 0;
+
+  /// Total cost of the trajectory; `per_waypoint` (N entries) receives its decomposition over
+  /// the waypoints (it should sum to the total).
+  virtual double evaluate(const Trajectory& trajectory,
+                          CostWorkspace* workspace,
+                          Eigen::Ref<Vector> per_waypoint) const = 0;
+
+  /// Whether configuration q collides (STOMP refuses a colliding start). Default: never.
+  virtual bool in_collision(const Configuration& q, CostWorkspace* workspace) const;
+};
+
+/// c_i = target_weight·‖ξ_i − ξ*_i‖² + acceleration_weight·‖ξ_{i+1} − 2ξ_i + ξ_{i−1}‖² (interior
+/// waypoints; raw second differences, no 1/dt²). With a target only, the minimiser is ξ*; with
+/// accelerations only and both ends held, it is the straight line between the ends.
+class QuadraticCost : public TrajectoryCost {
+ public:
+  /// @param target kNumDof × N, or empty (no target term).
+  QuadraticCost(Matrix target, double target_weight, double acceleration_weight);
+
+  std::unique_ptr<CostWorkspace> make_workspace(int num_waypoints) const override;
+  double evaluate(const Trajectory& trajectory,
+                  CostWorkspace* workspace,
+                  Eigen::Ref<Vector> per_waypoint) const override;
+
+ private:
+  Matrix target_;
+  double target_weight_, acceleration_weight_;
+};
+
+}  // namespace reachcast

@@ -1,0 +1,122 @@
+#pragma once
+/// Projection of a trajectory into the joint limits in a trajectory metric: per DoF,
+///   min (ξ' − ξ)ᵀ A (ξ' − ξ)  s.t.  lower ≤ ξ' ≤ upper,
+/// over the waypoints after the first (which stays fixed), A a positive definite band matrix
+/// (the fixed-end acceleration or jerk metric, reference §4.2 step 2). The original solved this
+/// with a dense dual QP (eiquadprog); here a primal active-set method on band systems solves it
+/// exactly in a few band factorisations, and a trajectory already within limits is returned as
+/// it is without any solve.
+
+#include <string>
+#include <vector>
+
+#include "reachcast/core/types.hpp"
+#include "reachcast/model/joint_limits.hpp"
+#include "reachcast/planning/band_matrix.hpp"
+
+namespace reachcast {
+
+/// Outcome of one box-constrained QP.
+enum class BoxQpStatus {
+  optimal,          ///< KKT conditions hold (also when the target was feasible: x = target)
+  infeasible,       ///< some lower bound above its upper bound, or a NaN bound
+  iteration_limit,  ///< stopped with a feasible, not optimal, iterate
+  not_positive_definite,  ///< the metric is not positive definite
+};
+std::string to_string(BoxQpStatus status);
+
+/// Scratch of solve_box_qp for problems of up to `size` variables; reused, it allocates nothing.
+struct BoxQpWorkspace {
+  explicit BoxQpWorkspace(int size = 0, int bandwidth = 0);
+  void reserve(int size, int bandwidth);
+
+  Vector gradient, step, difference;
+  std::vector<int> state;  // 0 free, 1 at lower, 2 at upper, 3 fixed (lower == upper)
+  std::vector<int> free_index;
+  Matrix reduced;  // band of A restricted to the free variables
+};
+
+/// Result of solve_box_qp.
+struct BoxQpResult {
+  BoxQpStatus status = BoxQpStatus::optimal;
+  int iterations = 0;   ///< band factorisations
+  int num_active = 0;   ///< variables at a bound at the solution
+};
+
+/// min ½ (x − target)ᵀ A (x − target) s.t. lower ≤ x ≤ upper, A symmetric positive definite band.
+/// Primal active set from the clamped target; every iterate is feasible.
+/// @param max_iterations cap on factorisations (0 = 10·n + 20).
+BoxQpResult solve_box_qp(const BandMatrix& a,
+                         const Eigen::Ref<const Vector>& target,
+                         const Eigen::Ref<const Vector>& lower,
+                         const Eigen::Ref<const Vector>& upper,
+                         Eigen::Ref<Vector> x,
+                         BoxQpWorkspace* workspace,
+                         int max_iterations = 0);
+
+/// Options of JointLimitProjection.
+struct JointLimitProjectionOptions {
+  /// Project into [lower + margin, upper − margin] (rad or m), so that a projected trajectory
+  /// passes a `contains` test despite rounding (the original used 1e−5).
+  double margin = 1e-9;
+  /// Cap on band factorisations per DoF (0 = 10·n + 20).
+  int max_iterations = 0;
+
+  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  void validate() const;
+};
+
+/// Outcome of a joint-limit projection of a trajectory.
+enum class JointLimitStatus {
+  within_limits,  ///< nothing to do: the trajectory was returned unchanged
+  projected,      ///< some DoFs were projected; all waypoints are within limits
+  not_converged,  ///< a QP hit its iteration cap; the trajectory is within limits, not optimal
+  infeasible,     ///< limits narrower than twice the margin, or a QP failed
+};
+std::string to_string(JointLimitStatus status);
+
+/// Result of JointLimitProjection::project.
+struct JointLimitResult {
+  JointLimitStatus status = JointLimitStatus::within_limits;
+  std::string message;     ///< empty unless something went wrong
+  int dofs_projected = 0;  ///< DoFs whose QP was solved
+  int iterations = 0;      ///< band factorisations over all DoFs
+
+  /// Every waypoint is within limits (within_limits, projected or not_converged).
+  bool usable() const { return status != JointLimitStatus::infeasible; }
+  std::string brief_report() const;
+};
+
+/// Joint-limit projection of trajectories whose waypoints 1 … n are free (n = metric size) and
+/// waypoint 0 is fixed. Immutable; one Workspace per thread.
+class JointLimitProjection {
+ public:
+  /// @param metric A on waypoints 1 … n (e.g. TrajectoryMetric::fixed_end_precision()).
+  /// @throws std::invalid_argument if the metric is empty or the options are invalid.
+  explicit JointLimitProjection(BandMatrix metric, JointLimitProjectionOptions options = {});
+
+  /// Per-thread scratch; allocates once.
+  struct Workspace {
+    BoxQpWorkspace qp;
+    Vector target, lower, upper, solution;
+  };
+  Workspace make_workspace() const;
+
+  const BandMatrix& metric() const { return metric_; }
+  const JointLimitProjectionOptions& options() const { return options_; }
+
+  /// Projects every bounded DoF of waypoints 1 … n in place; other waypoints are not touched.
+  /// @param positions kNumDof × N with N ≥ n + 1.
+  JointLimitResult project(Eigen::Ref<Matrix> positions,
+                           const JointLimits& limits,
+                           Workspace* workspace) const;
+
+  /// True if waypoints 1 … n of every bounded DoF lie within [lower, upper] (margin not applied).
+  bool within_limits(const Eigen::Ref<const Matrix>& positions, const JointLimits& limits) const;
+
+ private:
+  BandMatrix metric_;
+  JointLimitProjectionOptions options_;
+};
+
+}  // namespace reachcast

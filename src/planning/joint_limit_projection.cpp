@@ -1,0 +1,272 @@
+#include "reachcast/planning/joint_limit_projection.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "reachcast/core/error.hpp"
+
+namespace reachcast {
+namespace {
+
+enum : int { kFree = 0, kAtLower = 1, kAtUpper = 2, kFixed = 3 };
+
+// g = A (x − t).
+void gradient(const BandMatrix& a, const double* x, const double* t, double* diff, double* g) {
+  const int n = a.size();
+  for (int i = 0; i < n; ++i) diff[i] = x[i] - t[i];
+  a.multiply(diff, g);
+}
+
+}  // namespace
+
+std::string to_string(BoxQpStatus status) {
+  switch (status) {
+    case BoxQpStatus::optimal: return "optimal";
+    case BoxQpStatus::infeasible: return "infeasible";
+    case BoxQpStatus::iteration_limit: return "iteration_limit";
+    case BoxQpStatus::not_positive_definite: return "not_positive_definite";
+  }
+  return "unknown";
+}
+
+std::string to_string(JointLimitStatus status) {
+  switch (status) {
+    case JointLimitStatus::within_limits: return "within_limits";
+    case JointLimitStatus::projected: return "projected";
+    case JointLimitStatus::not_converged: return "not_converged";
+    case JointLimitStatus::infeasible: return "infeasible";
+  }
+  return "unknown";
+}
+
+BoxQpWorkspace::BoxQpWorkspace(int size, int bandwidth) { reserve(size, bandwidth); }
+
+void BoxQpWorkspace::reserve(int size, int bandwidth) {
+  if (gradient.size() < size) {
+    gradient.resize(size);
+    step.resize(size);
+    difference.resize(size);
+    state.resize(size);
+    free_index.resize(size);
+  }
+  if (reduced.cols() < size || reduced.rows() != bandwidth + 1) reduced.resize(bandwidth + 1, size);
+}
+
+BoxQpResult solve_box_qp(const BandMatrix& a, const Eigen::Ref<const Vector>& target,
+                         const Eigen::Ref<const Vector>& lower,
+                         const Eigen::Ref<const Vector>& upper, Eigen::Ref<Vector> x,
+                         BoxQpWorkspace* ws, int max_iterations) {
+  const int n = a.size(), b = a.bandwidth;
+  check_argument(target.size() == n && lower.size() == n && upper.size() == n && x.size() == n,
+                 "solve_box_qp(): vectors must have the metric's size ", n);
+  ws->reserve(n, b);
+  BoxQpResult result;
+  if (max_iterations <= 0) max_iterations = 10 * n + 20;
+  const double* t = target.data();
+  double* g = ws->gradient.data();
+  double* p = ws->step.data();
+  double* diff = ws->difference.data();
+  int* state = ws->state.data();
+
+  bool clamped = false;
+  for (int i = 0; i < n; ++i) {
+    if (!(lower[i] <= upper[i])) {
+      result.status = BoxQpStatus::infeasible;
+      return result;
+    }
+    if (lower[i] == upper[i]) {
+      state[i] = kFixed;
+      x[i] = lower[i];
+      clamped = clamped || t[i] != lower[i];
+    } else if (t[i] < lower[i]) {
+      state[i] = kAtLower;
+      x[i] = lower[i];
+      clamped = true;
+    } else if (t[i] > upper[i]) {
+      state[i] = kAtUpper;
+      x[i] = upper[i];
+      clamped = true;
+    } else {
+      state[i] = kFree;
+      x[i] = t[i];
+    }
+  }
+  if (!clamped) return result;
+
+  // Multiplier tolerance relative to the size of the gradient the clamping created.
+  double a_max = 0, shift = 0;
+  for (int i = 0; i < n; ++i) {
+    a_max = std::max(a_max, std::abs(a.lower(0, i)));
+    shift = std::max(shift, std::abs(x[i] - t[i]));
+  }
+  const double multiplier_tol = 1e-11 * a_max * std::max(shift, 1e-300);
+
+  bool need_solve = true;
+  while (true) {
+    if (need_solve) {
+      if (result.iterations >= max_iterations) {
+        result.status = BoxQpStatus::iteration_limit;
+        break;
+      }
+      ++result.iterations;
+      // Subspace minimiser with the working set held: A_FF p_F = −g_F.
+      gradient(a, x.data(), t, diff, g);
+      int nf = 0;
+      for (int i = 0; i < n; ++i) {
+        if (state[i] == kFree) ws->free_index[nf++] = i;
+      }
+      if (nf > 0) {
+        const int* f = ws->free_index.data();
+        auto reduced = ws->reduced.leftCols(nf);
+        for (int c = 0; c < nf; ++c) {
+          for (int k = 0; k <= b; ++k) {
+            reduced(k, c) = (c + k < nf && f[c + k] - f[c] <= b) ? a(f[c + k], f[c]) : 0.0;
+          }
+          p[c] = -g[f[c]];
+        }
+        if (!band_cholesky(reduced)) {
+          result.status = BoxQpStatus::not_positive_definite;
+          break;
+        }
+        band_cholesky_solve(reduced, p);
+        // Longest feasible fraction of the step.
+        double alpha = 1.0;
+        int blocking = -1, blocking_state = kFree;
+        for (int c = 0; c < nf; ++c) {
+          const int i = f[c];
+          if (p[c] > 0 && x[i] + p[c] > upper[i]) {
+            const double s = (upper[i] - x[i]) / p[c];
+            if (s < alpha) alpha = s, blocking = i, blocking_state = kAtUpper;
+          } else if (p[c] < 0 && x[i] + p[c] < lower[i]) {
+            const double s = (lower[i] - x[i]) / p[c];
+            if (s < alpha) alpha = s, blocking = i, blocking_state = kAtLower;
+          }
+        }
+        alpha = std::max(alpha, 0.0);
+        for (int c = 0; c < nf; ++c) {
+          const int i = f[c];
+          x[i] = std::clamp(x[i] + alpha * p[c], lower[i], upper[i]);
+        }
+        if (blocking >= 0) {
+          x[blocking] = blocking_state == kAtUpper ? upper[blocking] : lower[blocking];
+          state[blocking] = blocking_state;
+          continue;
+        }
+      }
+    }
+    // At the subspace minimiser: release the bound with the most negative multiplier, if any.
+    gradient(a, x.data(), t, diff, g);
+    double worst = -multiplier_tol;
+    int release = -1;
+    for (int i = 0; i < n; ++i) {
+      double mu;
+      if (state[i] == kAtLower) {
+        mu = g[i];
+      } else if (state[i] == kAtUpper) {
+        mu = -g[i];
+      } else {
+        continue;
+      }
+      if (mu < worst) worst = mu, release = i;
+    }
+    if (release < 0) break;
+    state[release] = kFree;
+    need_solve = true;
+  }
+  for (int i = 0; i < n; ++i) result.num_active += state[i] != kFree;
+  return result;
+}
+
+void JointLimitProjectionOptions::validate() const {
+  check_argument(std::isfinite(margin) && margin >= 0, "JointLimitProjectionOptions::margin = ",
+                 margin, ". Violated constraint: margin >= 0 and finite");
+  check_argument(max_iterations >= 0, "JointLimitProjectionOptions::max_iterations = ",
+                 max_iterations, ". Violated constraint: max_iterations >= 0");
+}
+
+std::string JointLimitResult::brief_report() const {
+  std::string report = "joint limits: " + to_string(status) + ", " +
+                       std::to_string(dofs_projected) + " DoF(s) projected, " +
+                       std::to_string(iterations) + " factorisation(s)";
+  if (!message.empty()) report += "; " + message;
+  return report;
+}
+
+JointLimitProjection::JointLimitProjection(BandMatrix metric, JointLimitProjectionOptions options)
+    : metric_(std::move(metric)), options_(options) {
+  check_argument(metric_.size() > 0, "JointLimitProjection: empty metric");
+  options_.validate();
+}
+
+bool JointLimitProjection::within_limits(const Eigen::Ref<const Matrix>& positions,
+                                         const JointLimits& limits) const {
+  const int n = metric_.size();
+  for (int d = 0; d < kNumDof; ++d) {
+    if (!limits.bounded(d)) continue;
+    const double lo = limits.lower[d], hi = limits.upper[d];
+    for (int i = 1; i <= n; ++i) {
+      const double v = positions(d, i);
+      if (!(v >= lo && v <= hi)) return false;
+    }
+  }
+  return true;
+}
+
+JointLimitResult JointLimitProjection::project(Eigen::Ref<Matrix> positions,
+                                               const JointLimits& limits,
+                                               Workspace* ws) const {
+  const int n = metric_.size();
+  check_argument(positions.rows() == kNumDof && positions.cols() >= n + 1,
+                 "JointLimitProjection::project(): positions is ", positions.rows(), " x ",
+                 positions.cols(), ", expected ", kNumDof, " x (>= ", n + 1, ")");
+  if (ws->target.size() != n) *ws = make_workspace();
+  JointLimitResult result;
+  const double margin = options_.margin;
+  for (int d = 0; d < kNumDof; ++d) {
+    if (!limits.bounded(d)) continue;
+    const double lo = limits.lower[d] + margin, hi = limits.upper[d] - margin;
+    bool inside = true;
+    for (int i = 1; i <= n && inside; ++i) {
+      const double v = positions(d, i);
+      inside = v >= lo && v <= hi;
+    }
+    if (inside) continue;
+    if (!(lo <= hi)) {
+      result.status = JointLimitStatus::infeasible;
+      result.message = "DoF " + std::to_string(d) + ": limits narrower than twice the margin";
+      return result;
+    }
+    ++result.dofs_projected;
+    for (int i = 0; i < n; ++i) ws->target[i] = positions(d, i + 1);
+    ws->lower.setConstant(lo);
+    ws->upper.setConstant(hi);
+    const BoxQpResult qp = solve_box_qp(metric_, ws->target, ws->lower, ws->upper, ws->solution,
+                                        &ws->qp, options_.max_iterations);
+    result.iterations += qp.iterations;
+    if (qp.status == BoxQpStatus::infeasible || qp.status == BoxQpStatus::not_positive_definite) {
+      result.status = JointLimitStatus::infeasible;
+      result.message = "DoF " + std::to_string(d) + ": QP " + to_string(qp.status);
+      return result;
+    }
+    for (int i = 0; i < n; ++i) positions(d, i + 1) = ws->solution[i];
+    if (qp.status == BoxQpStatus::iteration_limit) {
+      result.status = JointLimitStatus::not_converged;
+    } else if (result.status == JointLimitStatus::within_limits) {
+      result.status = JointLimitStatus::projected;
+    }
+  }
+  return result;
+}
+
+JointLimitProjection::Workspace JointLimitProjection::make_workspace() const {
+  const int n = metric_.size();
+  Workspace ws;
+  ws.qp.reserve(n, metric_.bandwidth);
+  ws.target.resize(n);
+  ws.lower.resize(n);
+  ws.upper.resize(n);
+  ws.solution.resize(n);
+  return ws;
+}
+
+}  // namespace reachcast

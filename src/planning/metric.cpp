@@ -1,0 +1,193 @@
+#include "reachcast/planning/metric.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "reachcast/core/error.hpp"
+
+namespace reachcast {
+
+std::string to_string(SmoothnessOrder order) {
+  return order == SmoothnessOrder::acceleration ? "acceleration" : "jerk";
+}
+
+std::string to_string(EndCondition end) { return end == EndCondition::free ? "free" : "fixed"; }
+
+Vector finite_difference_stencil(SmoothnessOrder order) {
+  Vector s;
+  if (order == SmoothnessOrder::acceleration) {
+    s.resize(5);
+    s << -1, 16, -30, 16, -1;
+  } else {
+    s.resize(6);
+    s << 1, -17, 46, -46, 17, -1;
+  }
+  return s / 12.0;
+}
+
+Matrix finite_difference_matrix(int num_variables, SmoothnessOrder order) {
+  check_argument(num_variables > 0, "finite_difference_matrix(): num_variables = ", num_variables,
+                 ", expected > 0");
+  const Vector s = finite_difference_stencil(order);
+  const int taps = int(s.size());
+  Matrix k = Matrix::Zero(num_variables + taps - 1, num_variables);
+  for (int r = 0; r < k.rows(); ++r) {
+    for (int j = 0; j < taps; ++j) {
+      const int c = r - (taps - 1) + j;
+      if (c >= 0 && c < num_variables) k(r, c) = s[j];
+    }
+  }
+  return k;
+}
+
+BandMatrix finite_difference_precision(int num_variables, SmoothnessOrder order) {
+  check_argument(num_variables > 0, "finite_difference_precision(): num_variables = ",
+                 num_variables, ", expected > 0");
+  const Vector s = finite_difference_stencil(order);
+  const int taps = int(s.size());
+  Vector autocorrelation = Vector::Zero(taps);
+  for (int k = 0; k < taps; ++k) {
+    for (int j = 0; j + k < taps; ++j) autocorrelation[k] += s[j] * s[j + k];
+  }
+  // Band narrower than the matrix: keep only the diagonals that exist.
+  return BandMatrix::toeplitz(num_variables,
+                              autocorrelation.head(std::min(taps, num_variables)).eval());
+}
+
+TrajectoryMetric::TrajectoryMetric(int num_waypoints, SmoothnessOrder order, EndCondition end,
+                                   int free_offset)
+    : num_waypoints_(num_waypoints), order_(order), end_(end), free_offset_(free_offset) {
+  check_argument(num_waypoints >= 3, "TrajectoryMetric: num_waypoints = ", num_waypoints,
+                 ", expected >= 3");
+  check_argument(free_offset >= 0, "TrajectoryMetric: free_offset = ", free_offset,
+                 ", expected >= 0");
+  check_argument(end == EndCondition::free || free_offset == 0,
+                 "TrajectoryMetric: free_offset = ", free_offset,
+                 " with a fixed end; a fixed end takes no free offset");
+  num_free_ = end == EndCondition::free ? num_waypoints - 1 : num_waypoints - 2;
+  const int n = num_free_ + free_offset_;
+  const BandMatrix r = finite_difference_precision(n, order);
+  bandwidth_ = r.bandwidth;
+  const int b = bandwidth_;
+
+  // UL factor through the Cholesky factor of the reversed matrix: P R P = L Lᵀ ⇒ R = U Uᵀ with
+  // U = P L P upper triangular, U(i, i + k) = L(n−1−i, n−1−i−k).
+  BandMatrix reversed(n, b);
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k <= b && j + k < n; ++k) reversed.lower(k, j) = r.lower(k, n - 1 - j - k);
+  }
+  const bool ok = band_cholesky(&reversed);
+  check_argument(ok, "TrajectoryMetric: finite-difference metric is not positive definite");
+  upper_ = Matrix::Zero(b + 1, num_free_);
+  for (int i = 0; i < num_free_; ++i) {
+    for (int k = 0; k <= b && i + k < num_free_; ++k) {
+      upper_(k, i) = reversed.lower(k, n - 1 - i - k);
+    }
+  }
+
+  precision_ = BandMatrix(num_free_, b);
+  for (int j = 0; j < num_free_; ++j) {
+    for (int i = j; i <= std::min(num_free_ - 1, j + b); ++i) {
+      double s = 0;
+      for (int m = i; m <= std::min(j + b, num_free_ - 1); ++m) s += upper_(m - i, i) * upper_(m - j, j);
+      precision_.lower(i - j, j) = s;
+    }
+  }
+  fixed_end_ = finite_difference_precision(num_free_, order);
+
+  last_column_ = Vector::Zero(num_waypoints_);
+  if (end_ == EndCondition::free) {
+    Matrix unit = Matrix::Zero(1, num_waypoints_);
+    unit(0, num_waypoints_ - 1) = 1.0;
+    apply_covariance(unit);
+    last_column_ = unit.row(0).transpose();
+  }
+
+  column_scale_ = Vector::Zero(num_waypoints_);
+  const Matrix sigma = covariance();
+  for (int p = 1; p <= num_free_; ++p) {
+    const double peak = sigma.col(p).cwiseAbs().maxCoeff();
+    column_scale_[p] = 1.0 / (double(num_waypoints_) * peak);
+  }
+}
+
+TrajectoryMetric TrajectoryMetric::stomp(int num_waypoints, double free_end_ratio) {
+  check_argument(free_end_ratio > 0, "TrajectoryMetric::stomp(): free_end_ratio = ",
+                 free_end_ratio, ", expected > 0");
+  return TrajectoryMetric(num_waypoints, SmoothnessOrder::acceleration, EndCondition::free,
+                          int(std::lround(num_waypoints / free_end_ratio)));
+}
+
+TrajectoryMetric TrajectoryMetric::ioc(int num_waypoints) {
+  return TrajectoryMetric(num_waypoints, SmoothnessOrder::jerk, EndCondition::free, num_waypoints);
+}
+
+void TrajectoryMetric::solve_upper(double* v, Index stride) const {
+  const int b = bandwidth_;
+  for (int m = num_free_ - 1; m >= 0; --m) {
+    double s = v[m * stride];
+    for (int k = 1; k <= b && m + k < num_free_; ++k) s -= upper_(k, m) * v[(m + k) * stride];
+    v[m * stride] = s / upper_(0, m);
+  }
+}
+
+void TrajectoryMetric::solve_upper_transposed(double* v, Index stride) const {
+  const int b = bandwidth_;
+  for (int m = 0; m < num_free_; ++m) {
+    double s = v[m * stride];
+    for (int k = 1; k <= b && m - k >= 0; ++k) s -= upper_(k, m - k) * v[(m - k) * stride];
+    v[m * stride] = s / upper_(0, m);
+  }
+}
+
+void TrajectoryMetric::sample(RandomStream& rng, const Eigen::Ref<const Vector>& sigma,
+                              Eigen::Ref<Matrix> noise) const {
+  check_argument(noise.cols() == num_waypoints_ && sigma.size() == noise.rows(),
+                 "TrajectoryMetric::sample(): noise is ", noise.rows(), " x ", noise.cols(),
+                 " and sigma has ", sigma.size(), " entries; expected rows x ", num_waypoints_,
+                 " and one sigma per row");
+  const Index stride = noise.outerStride();
+  noise.setZero();
+  for (Index r = 0; r < noise.rows(); ++r) {
+    double* x = &noise(r, 1);
+    for (int m = 0; m < num_free_; ++m) x[m * stride] = rng.normal();
+    solve_upper_transposed(x, stride);
+    for (int m = 0; m < num_free_; ++m) x[m * stride] *= sigma[r];
+  }
+}
+
+void TrajectoryMetric::apply_covariance(Eigen::Ref<Matrix> values) const {
+  check_argument(values.cols() == num_waypoints_, "TrajectoryMetric::apply_covariance(): ",
+                 values.cols(), " columns, expected ", num_waypoints_);
+  const Index stride = values.outerStride();
+  for (Index r = 0; r < values.rows(); ++r) {
+    double* x = &values(r, 1);
+    solve_upper(x, stride);
+    solve_upper_transposed(x, stride);
+    values(r, 0) = 0.0;
+    if (end_ == EndCondition::fixed) values(r, num_waypoints_ - 1) = 0.0;
+  }
+}
+
+void TrajectoryMetric::smooth(Eigen::Ref<Matrix> update) const {
+  check_argument(update.cols() == num_waypoints_, "TrajectoryMetric::smooth(): ", update.cols(),
+                 " columns, expected ", num_waypoints_);
+  for (Index r = 0; r < update.rows(); ++r) {
+    for (int p = 0; p < num_waypoints_; ++p) update(r, p) *= column_scale_[p];
+  }
+  apply_covariance(update);
+}
+
+Matrix TrajectoryMetric::covariance() const {
+  Matrix sigma = Matrix::Identity(num_waypoints_, num_waypoints_);
+  apply_covariance(sigma);  // rows of the identity are columns of Σ (Σ is symmetric)
+  return sigma;
+}
+
+Matrix TrajectoryMetric::smoothing_matrix() const {
+  Matrix m = covariance();
+  for (int p = 0; p < num_waypoints_; ++p) m.col(p) *= column_scale_[p];
+  return m;
+}
+
+}  // namespace reachcast

@@ -1,0 +1,163 @@
+#include "reachcast/planning/metric.hpp"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "reachcast/core/random.hpp"
+
+namespace reachcast {
+namespace {
+
+constexpr double kTol = 1e-9;
+
+TEST(Metric, PrecisionIsKtKAndPositiveDefinite) {
+  for (SmoothnessOrder order : {SmoothnessOrder::acceleration, SmoothnessOrder::jerk}) {
+    const Matrix k = finite_difference_matrix(40, order);
+    const Matrix r = finite_difference_precision(40, order).dense();
+    EXPECT_LT((k.transpose() * k - r).cwiseAbs().maxCoeff(), kTol) << to_string(order);
+    EXPECT_LT((r - r.transpose()).cwiseAbs().maxCoeff(), 0.0 + 1e-15);
+    const Eigen::SelfAdjointEigenSolver<Matrix> eig(r);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << to_string(order);
+    // Stencils are consistent: they annihilate constants (rows away from the padding).
+    const Vector ones = Vector::Ones(40);
+    const Vector kx = k * ones;
+    const int taps = int(finite_difference_stencil(order).size());
+    EXPECT_LT(kx.segment(taps - 1, 40 - taps + 1).cwiseAbs().maxCoeff(), kTol);
+  }
+  // The second-difference band of the paper (1 −4 6 −4 1) is R for K = (1 −2 1); our stencils
+  // are the original's, whose autocorrelation is a different band of the same structure.
+  const BandMatrix acc = finite_difference_precision(10, SmoothnessOrder::acceleration);
+  EXPECT_EQ(acc.bandwidth, 4);
+  EXPECT_EQ(finite_difference_precision(10, SmoothnessOrder::jerk).bandwidth, 5);
+}
+
+TEST(Metric, BandCholeskyMatchesDense) {
+  const BandMatrix r = finite_difference_precision(30, SmoothnessOrder::jerk);
+  BandMatrix factor = r;
+  ASSERT_TRUE(band_cholesky(&factor));
+  RandomStream rng(3);
+  Vector b(30);
+  for (int i = 0; i < 30; ++i) b[i] = rng.normal();
+  Vector x = b;
+  band_cholesky_solve(factor, x.data());
+  EXPECT_LT((r.dense() * x - b).norm(), 1e-8 * b.norm());
+  Vector y(30);
+  r.multiply(x.data(), y.data());
+  EXPECT_LT((y - b).norm(), 1e-8 * b.norm());
+}
+
+// Σ is the waypoint block of the inverse of the free-end precision (original §4.1), and the
+// stored metric Σ⁻¹ is the Schur complement of the free-offset block.
+TEST(Metric, CovarianceIsWaypointBlockOfFreeEndInverse) {
+  for (const TrajectoryMetric& m : {TrajectoryMetric::stomp(100), TrajectoryMetric::ioc(60),
+                                    TrajectoryMetric(50, SmoothnessOrder::acceleration,
+                                                     EndCondition::fixed)}) {
+    const int n1 = m.num_free(), n = n1 + m.free_offset(), N = m.num_waypoints();
+    const Matrix r_free = finite_difference_precision(n, m.order()).dense();
+    const Matrix r_inv = r_free.inverse();
+    const Matrix sigma = m.covariance();
+    ASSERT_EQ(sigma.rows(), N);
+    const double scale = r_inv.cwiseAbs().maxCoeff();
+    // (The dense inverse of the jerk metric is itself only accurate to ~1e−8: cond ~ n⁶.)
+    EXPECT_LT((sigma.block(1, 1, n1, n1) - r_inv.topLeftCorner(n1, n1)).cwiseAbs().maxCoeff(),
+              1e-6 * scale);
+    // Held waypoints carry no variance.
+    EXPECT_EQ(sigma.row(0).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(sigma.col(0).cwiseAbs().maxCoeff(), 0.0);
+    if (m.end() == EndCondition::fixed) {
+      EXPECT_EQ(sigma.row(N - 1).cwiseAbs().maxCoeff(), 0.0);
+    }
+    // Σ · Σ⁻¹ = I on the free waypoints, with Σ⁻¹ = A − B C⁻¹ Bᵀ.
+    const Matrix p = m.precision().dense();
+    EXPECT_LT((sigma.block(1, 1, n1, n1) * p - Matrix::Identity(n1, n1)).cwiseAbs().maxCoeff(),
+              1e-6);
+    if (m.free_offset() > 0) {
+      const int o = m.free_offset();
+      const Matrix schur =
+          r_free.topLeftCorner(n1, n1) - r_free.topRightCorner(n1, o) *
+                                             r_free.bottomRightCorner(o, o).inverse() *
+                                             r_free.bottomLeftCorner(o, n1);
+      EXPECT_LT((schur - p).cwiseAbs().maxCoeff(), 1e-9);
+    }
+    // The goal-set column is Σ e_N.
+    EXPECT_LT((m.last_column() - sigma.col(N - 1)).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    // The joint-limit metric is the fixed-end block without the offset.
+    EXPECT_LT((m.fixed_end_precision().dense() - r_free.topLeftCorner(n1, n1)).cwiseAbs().maxCoeff(),
+              kTol);
+  }
+}
+
+// Reference §4.1 quotes √diag Σ of the original's STOMP metric (acceleration, free_end_ratio 2.7,
+// N = 100) at waypoints 25/50/75/99: 57/106/116/84. Ours holds waypoint 0 exactly (the original
+// left it nearly held, √Σ₀₀ = 0.85), which changes the rest by far less than the tolerance.
+TEST(Metric, StompMagnitudesAgreeWithReference) {
+  const TrajectoryMetric m = TrajectoryMetric::stomp(100);
+  EXPECT_EQ(m.free_offset(), 37);
+  const Matrix sigma = m.covariance();
+  const std::pair<int, double> expected[] = {{25, 57}, {50, 106}, {75, 116}, {99, 84}};
+  for (const auto& [i, value] : expected) {
+    EXPECT_NEAR(std::sqrt(sigma(i, i)), value, 0.05 * value) << "waypoint " << i;
+  }
+}
+
+TEST(Metric, SampledNoiseHasCovarianceSigma) {
+  const TrajectoryMetric m = TrajectoryMetric::stomp(40);
+  const Matrix sigma = m.covariance();
+  constexpr int kSamples = 6000;
+  const int N = m.num_waypoints();
+  Matrix noise(2, N);
+  Vector scale(2);
+  scale << 1.0, 0.5;
+  Matrix sum = Matrix::Zero(N, N);
+  for (int s = 0; s < kSamples; ++s) {
+    RandomStream rng(11, 0, s);
+    m.sample(rng, scale, noise);
+    ASSERT_EQ(noise(0, 0), 0.0);
+    ASSERT_EQ(noise(1, 0), 0.0);
+    sum += noise.row(0).transpose() * noise.row(0);
+  }
+  const Matrix empirical = sum / kSamples;
+  for (const auto& [i, j] : {std::pair{10, 10}, {20, 39}, {39, 39}, {5, 30}, {1, 1}}) {
+    const double se =
+        std::sqrt((sigma(i, i) * sigma(j, j) + sigma(i, j) * sigma(i, j)) / kSamples);
+    EXPECT_NEAR(empirical(i, j), sigma(i, j), 5 * se) << "(" << i << ", " << j << ")";
+  }
+  // The second row is the same draw structure scaled by its sigma.
+  RandomStream a(5), b(5);
+  Matrix one(1, N), two(2, N);
+  m.sample(a, Vector::Ones(1), one);
+  Vector scales(2);
+  scales << 2.0, 3.0;
+  m.sample(b, scales, two);
+  EXPECT_LT((two.row(0) - 2.0 * one.row(0)).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Metric, SmoothingMatrixColumnsPeakAtOneOverN) {
+  const TrajectoryMetric m = TrajectoryMetric::stomp(100);
+  const Matrix mm = m.smoothing_matrix();
+  const int N = m.num_waypoints();
+  for (int p = 1; p < N; ++p) EXPECT_NEAR(mm.col(p).cwiseAbs().maxCoeff(), 1.0 / N, 1e-15);
+  EXPECT_EQ(mm.col(0).cwiseAbs().maxCoeff(), 0.0);
+  // smooth() applies M to each row.
+  RandomStream rng(2);
+  Matrix update(3, N);
+  for (Index i = 0; i < update.size(); ++i) update.data()[i] = rng.normal();
+  Matrix expected = update * mm.transpose();
+  m.smooth(update);
+  EXPECT_LT((update - expected).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Metric, RejectsBadArguments) {
+  EXPECT_THROW(TrajectoryMetric(2, SmoothnessOrder::acceleration), std::invalid_argument);
+  EXPECT_THROW(TrajectoryMetric(10, SmoothnessOrder::acceleration, EndCondition::fixed, 3),
+               std::invalid_argument);
+  const TrajectoryMetric m(10, SmoothnessOrder::jerk);
+  Matrix wrong(2, 9);
+  RandomStream rng(1);
+  EXPECT_THROW(m.sample(rng, Vector::Ones(2), wrong), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace reachcast
