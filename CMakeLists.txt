@@ -9,6 +9,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+find_program(REACHCAST_CCACHE ccache)
+if(REACHCAST_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${REACHCAST_CCACHE})
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -25,10 +30,40 @@ endif()
 add_library(reachcast
   # core
   src/core/parallel.cpp
+  src/core/atomic_file.cpp
   src/core/random.cpp
   # model
   src/model/human_model.cpp
   src/model/kinematics.cpp
+  # io
+  src/io/csv.cpp
+  src/io/joint_centres.cpp
+  src/io/recording.cpp
+  src/model/joint_limits.cpp
+  # scene
+  src/scene/geometry.cpp
+  src/scene/scene.cpp
+  # features
+  src/features/feature_set.cpp
+  src/features/normalization.cpp
+  src/features/weights.cpp
+  # planning
+  src/planning/band_matrix.cpp
+  src/planning/goal_set_projection.cpp
+  src/planning/ik.cpp
+  src/planning/joint_limit_projection.cpp
+  src/planning/metric.cpp
+  # evaluation
+  src/evaluation/dtw.cpp
+  src/evaluation/motion_samples.cpp
+  src/evaluation/scores.cpp
+  src/evaluation/spectral.cpp
+  src/evaluation/statistics.cpp
+  # learning
+  src/learning/cross_validation.cpp
+  src/learning/demonstration.cpp
+  src/learning/ioc.cpp
+  src/learning/objective.cpp
 )
 add_library(reachcast::reachcast ALIAS reachcast)
 target_compile_features(reachcast PUBLIC cxx_std_20)
@@ -45,7 +80,10 @@ target_compile_definitions(reachcast PRIVATE
 find_package(Threads REQUIRED)
 target_link_libraries(reachcast PUBLIC Threads::Threads)
 
-add_executable(reachcast_cli apps/reachcast/main.cpp)
+add_executable(reachcast_cli
+  apps/reachcast/main.cpp
+  apps/reachcast/cmd_recordings.cpp
+  apps/reachcast/cmd_features.cpp)
 set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
 target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
 target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)

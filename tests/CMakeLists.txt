@@ -17,3 +17,31 @@ endfunction()
 
 reachcast_test(core/random_test)
 reachcast_test(model/kinematics_test)
+reachcast_test(model/fast_sincos_test)
+target_include_directories(model_fast_sincos_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# scene
+reachcast_test(scene/geometry_test)
+reachcast_test(scene/scene_test)
+reachcast_test(scene/scene_data_test)
+# io
+reachcast_test(io/recording_test)
+reachcast_test(io/joint_limits_test)
+reachcast_test(io/joint_centres_test)
+# features
+reachcast_test(features/feature_set_test)
+reachcast_test(features/feature_data_test)
+reachcast_test(features/weights_test)
+# evaluation
+reachcast_test(evaluation/dtw_test)
+reachcast_test(evaluation/spectral_test)
+reachcast_test(evaluation/scores_test)
+
+reachcast_test(planning/metric_test)
+reachcast_test(planning/joint_limit_projection_test)
+reachcast_test(planning/goal_set_projection_test)
+reachcast_test(planning/ik_test)
+# learning
+reachcast_test(learning/demonstration_test)
+reachcast_test(learning/objective_test)
+reachcast_test(learning/ioc_test)
+reachcast_test(learning/cross_validation_test)

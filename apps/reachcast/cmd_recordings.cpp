@@ -1,0 +1,127 @@
+// inspect, joints, limits: commands over single recordings and folders of them.
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "reachcast/core/error.hpp"
+#include "reachcast/io/csv.hpp"
+#include "reachcast/io/recording.hpp"
+#include "reachcast/model/kinematics.hpp"
+
+namespace reachcast::cli {
+namespace {
+
+void print_inspect(const Recording& r) {
+  const auto& names = dof_names();
+  std::cout << "file: " << r.path << "\n"
+            << "frames: " << r.num_frames() << "\n"
+            << "duration: " << format_number(r.duration()) << " s\n";
+  if (r.report.dt_median > 0) {
+    std::cout << "rate: " << format_number(1.0 / r.report.dt_median) << " Hz (time step min "
+              << format_number(r.report.dt_min) << ", median " << format_number(r.report.dt_median)
+              << ", max " << format_number(r.report.dt_max) << " s)\n";
+  }
+  std::cout << "dof,min,max,first,last\n";
+  for (int d = 0; d < kNumDof; ++d) {
+    const auto row = r.positions.row(d);
+    std::cout << names[d] << "," << format_number(row.minCoeff()) << ","
+              << format_number(row.maxCoeff()) << "," << format_number(row(0)) << ","
+              << format_number(row(row.size() - 1)) << "\n";
+  }
+  std::cout << "problems: " << r.report.summary() << "\n";
+  for (const auto& jump : r.report.remaining_jumps) {
+    std::cout << "  angle jump: " << names[jump.dof] << " at frame " << jump.frame << " by "
+              << format_number(jump.size) << " rad\n";
+  }
+  for (const auto& jump : r.report.wrist_jumps) {
+    std::cout << "  wrist jump: frame " << jump.frame << " by " << format_number(jump.size)
+              << " m\n";
+  }
+}
+
+void print_joints(const Recording& r) {
+  const HumanModel model = HumanModel::load_default();
+  std::string out = "frame";
+  for (auto name : point_names()) {
+    for (const char* axis : {"_x", "_y", "_z"}) out.append(",").append(name).append(axis);
+  }
+  out += ",palm_qw,palm_qx,palm_qy,palm_qz\n";
+  KinematicsData fk;
+  Vector row(1 + 3 * kNumPoints + 4);
+  for (Index f = 0; f < r.num_frames(); ++f) {
+    forward_kinematics(model, r.positions.col(f), &fk);
+    row[0] = double(f);
+    for (int k = 0; k < kNumPoints; ++k) row.segment<3>(1 + 3 * k) = fk.points[k];
+    const Quaternion q = fk.palm_orientation();
+    row.tail<4>() << q.w(), q.x(), q.y(), q.z();
+    out += std::to_string(f);
+    for (Index c = 1; c < row.size(); ++c) out.append(",").append(format_number(row[c]));
+    out += "\n";
+  }
+  std::cout << out;
+}
+
+}  // namespace
+
+void add_inspect(CLI::App& app) {
+  auto* cmd = app.add_subcommand("inspect", "Frames, duration, rate, DoF ranges and problems of a recording");
+  auto file = std::make_shared<std::string>();
+  cmd->add_option("FILE", *file, "50-column configuration CSV")->required();
+  cmd->callback([file] { print_inspect(read_configuration_csv(*file)); });
+}
+
+void add_joints(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "joints", "Joint centres and palm quaternion of every frame of a recording (CSV on stdout)");
+  auto file = std::make_shared<std::string>();
+  cmd->add_option("FILE", *file, "50-column configuration CSV")->required();
+  cmd->callback([file] { print_joints(read_configuration_csv(*file)); });
+}
+
+void add_limits(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "limits", "Joint limits from training recordings: per DoF min/max plus a margin (JSON)");
+  struct Args {
+    std::vector<std::string> data;
+    std::string output;
+    double margin = 0.02, relative_margin = 0.05;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("--data", args->data,
+                  "Folders of 50-column recordings (e.g. training/human_one training/human_two)")
+      ->required();
+  cmd->add_option("--margin", args->margin, "Absolute margin (m or rad)")->capture_default_str();
+  cmd->add_option("--relative-margin", args->relative_margin, "Margin as a fraction of the range")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "Output JSON file")->required();
+  cmd->callback([args] {
+    const HumanModel model = HumanModel::load_default();
+    std::vector<Recording> recordings;
+    for (const auto& dir : args->data) {
+      check_input(std::filesystem::is_directory(dir), dir, ": not a folder (expected a folder of CSV recordings)");
+      std::vector<std::string> files;
+      for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        if (e.path().extension() == ".csv") files.push_back(e.path().string());
+      }
+      check_input(!files.empty(), dir, ": no .csv recordings in this folder");
+      std::sort(files.begin(), files.end());
+      for (const auto& f : files) recordings.push_back(read_configuration_csv(f));
+    }
+    JointLimits limits =
+        derive_joint_limits(recordings, model, args->margin, args->relative_margin);
+    std::string source;
+    for (const auto& dir : args->data) source.append(source.empty() ? "" : " ").append(dir);
+    limits.source = source;
+    limits.save(args->output);
+    std::cout << "limits from " << recordings.size() << " recordings written to " << args->output
+              << "\n";
+  });
+}
+
+std::string embedded_data_dir() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("REACHCAST_EMBEDDED_DATA")) return env;
+  return (fs::path(REACHCAST_SOURCE_DIR) / "data").string();
+}
+
+}  // namespace reachcast::cli

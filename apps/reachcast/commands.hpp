@@ -1,0 +1,29 @@
+#pragma once
+// Subcommands of the reachcast tool. Each registers itself on the CLI11 app and runs through the
+// library; errors travel as exceptions to main, which prints one line and sets the exit code.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace reachcast::cli {
+
+/// Exit codes (DESIGN.md): 0 success, 2 bad input, 3 result not usable.
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitUnusable = 3;
+
+/// Thrown by a subcommand whose result was written but is not usable (exit code 3).
+struct UnusableResult {
+  std::string message;
+};
+
+void add_inspect(CLI::App& app);
+void add_joints(CLI::App& app);
+void add_limits(CLI::App& app);
+void add_features(CLI::App& app);
+void add_demo(CLI::App& app);
+
+/// The embedded data folder (data/ in the source tree), for defaults.
+std::string embedded_data_dir();
+
+}  // namespace reachcast::cli
