@@ -1,0 +1,135 @@
+// The command-line tool as a user runs it: exit codes, one-line errors, output formats.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "reachcast/model/kinematics.hpp"
+#include "support/data.hpp"
+
+namespace reachcast {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("reachcast_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "out").string(), err = (dir / "err").string();
+  const std::string command = std::string(REACHCAST_CLI) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(command.c_str());
+  auto slurp = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+
+fs::path write_temp(const std::string& name, const std::string& content) {
+  const fs::path dir = fs::temp_directory_path() / ("reachcast_cli_in_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << content;
+  return p;
+}
+
+std::string valid_row(double dt) {
+  std::string row = std::to_string(dt);
+  for (int c = 1; c < 50; ++c) row += ",0.1";
+  return row + "\n";
+}
+
+void expect_one_line_error(const CliRun& r, const std::string& mentions) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(mentions));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(Cli, HelpForEverySubcommand) {
+  for (const char* sub : {"", "inspect", "joints", "limits", "features", "demo"}) {
+    const CliRun r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_THAT(r.out, HasSubstr("Usage")) << sub;
+  }
+}
+
+TEST(Cli, BadInputIsOneLineWithPositionAndExitCode2) {
+  const auto missing = run("inspect /nonexistent/file.csv");
+  expect_one_line_error(missing, "/nonexistent/file.csv");
+
+  const auto columns = write_temp("columns.csv", valid_row(0) + "0.01,1,2,3\n");
+  expect_one_line_error(run("inspect " + quote(columns)), "columns.csv:2");
+
+  std::string text = valid_row(0) + valid_row(0.01);
+  text.replace(text.rfind("0.1"), 3, "abc");
+  const auto word = write_temp("word.csv", text);
+  expect_one_line_error(run("joints " + quote(word)), "abc");
+
+  std::string nan_row = "0.01,nan";
+  for (int c = 2; c < 50; ++c) nan_row += ",0.1";
+  const auto nan = write_temp("nan.csv", valid_row(0) + nan_row + "\n");
+  expect_one_line_error(run("inspect " + quote(nan)), "nan.csv:2:2");
+
+  const auto time = write_temp("time.csv", valid_row(0) + valid_row(-0.01));
+  expect_one_line_error(run("inspect " + quote(time)), "time.csv:2");
+
+  const auto empty = write_temp("empty.csv", "");
+  expect_one_line_error(run("inspect " + quote(empty)), "empty.csv");
+
+  expect_one_line_error(run("inspect --frobnicate x.csv"), "frobnicate");
+
+  const auto scene = write_temp("scene.json", R"({"obstacles": [{"name": "a", "shape": "cone"}]})");
+  const auto recording = testing::tro_training() / "human_one" / "[0235-0413]_human1_.csv";
+  expect_one_line_error(run("features --recording " + quote(recording) + " --scene " + quote(scene)),
+                        "cone");
+}
+
+// `joints` writes the header of the issue and a row per frame whose numbers reproduce the oracle.
+TEST(Cli, JointsMatchesOracleFile) {
+  const auto name = "[0235-0413]_human1_.csv";
+  const CliRun r = run("joints " + quote(testing::tro_training() / "human_one" / name));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string header = r.out.substr(0, r.out.find('\n'));
+  EXPECT_EQ(header,
+            "frame,pelvis_x,pelvis_y,pelvis_z,torso_x,torso_y,torso_z,shoulder_x,shoulder_y,"
+            "shoulder_z,elbow_x,elbow_y,elbow_z,wrist_x,wrist_y,wrist_z,palm_x,palm_y,palm_z,"
+            "palm_qw,palm_qx,palm_qy,palm_qz");
+  const auto printed = write_temp("joints.csv", r.out);
+  const auto got = testing::read_numbers(printed);
+  const auto expected =
+      testing::read_numbers(testing::shared_data() / "tro2016" / "joint-centres" / "human_one" / name);
+  ASSERT_EQ(got.size(), expected.size());
+  double worst = 0;
+  for (size_t f = 0; f < got.size(); ++f) {
+    ASSERT_EQ(got[f].size(), 23u);
+    for (size_t c = 1; c < 23; ++c) worst = std::max(worst, std::abs(got[f][c] - expected[f][c]));
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Cli, DemoRunsOnEmbeddedData) {
+  const CliRun r = run("demo");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("smoothness/config_jerk"));
+  EXPECT_THAT(r.out, HasSubstr("11 recorded reaches"));
+}
+
+}  // namespace
+}  // namespace reachcast
