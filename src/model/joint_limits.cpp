@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include <nlohmann/json.hpp>
@@ -73,6 +74,10 @@ Configuration JointLimits::range() const {
 }
 
 void JointLimits::save(const std::string &path) const {
+  write_file_atomically(path, to_json() + "\n");
+}
+
+std::string JointLimits::to_json() const {
   nlohmann::ordered_json j;
   j["source"] = source;
   j["margin"] = margin;
@@ -84,15 +89,22 @@ void JointLimits::save(const std::string &path) const {
                                               {"bounded", bounded(i)},
                                               {"circular", circular(i)}};
   }
-  write_file_atomically(path, j.dump(2) + "\n");
+  return j.dump(2);
 }
 
 JointLimits JointLimits::load(const std::string &path) {
   std::ifstream in(path);
   check_input(bool(in), path, ": cannot open the joint-limits file");
+  const std::string text((std::istreambuf_iterator<char>(in)),
+                         std::istreambuf_iterator<char>());
+  return from_json(text, path);
+}
+
+JointLimits JointLimits::from_json(const std::string &text,
+                                   const std::string &path) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error &e) {
     throw InputError(
         detail::concat(path, ": not valid JSON at byte ", e.byte,

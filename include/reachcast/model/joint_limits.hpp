@@ -39,8 +39,17 @@ struct JointLimits {
   /// Same as range().
   Configuration span() const { return range(); }
 
-  /// Writes {"source", "margin", "<DoF name>": {"lower", "upper", "bounded",
-  /// "circular"}} for the 23 DoFs, atomically.
+  /// The JSON object {"source", "margin", "<DoF name>": {"lower", "upper",
+  /// "bounded", "circular"}} for the 23 DoFs, indented by 2, no final newline
+  /// (e.g. the `joint_limits` member of a weights file).
+  std::string to_json() const;
+  /// Parses the JSON of to_json() (the layout load reads).
+  /// @param origin names the file or field in messages.
+  /// @throws InputError naming origin and the field.
+  static JointLimits from_json(const std::string &text,
+                               const std::string &origin);
+
+  /// Writes to_json() and a newline, atomically.
   void save(const std::string &path) const;
   /// Reads the JSON written by save ("bounded" defaults to true, "circular" to
   /// false).
