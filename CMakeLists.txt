@@ -23,11 +23,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LBFGS REQUIRED IMPORTED_TARGET liblbfgs)
 
 set(REACHCAST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
+  list(APPEND REACHCAST_WARNINGS -Wno-restrict)
+endif()
 if(REACHCAST_WARNINGS_AS_ERRORS)
   list(APPEND REACHCAST_WARNINGS -Werror)
 endif()
 
 add_library(reachcast
+  src/pipeline.cpp
   # core
   src/core/parallel.cpp
   src/core/atomic_file.cpp
@@ -49,10 +54,14 @@ add_library(reachcast
   src/features/weights.cpp
   # planning
   src/planning/band_matrix.cpp
+  src/planning/cost.cpp
+  src/planning/feature_cost.cpp
   src/planning/goal_set_projection.cpp
   src/planning/ik.cpp
   src/planning/joint_limit_projection.cpp
   src/planning/metric.cpp
+  src/planning/stomp.cpp
+  src/planning/replanner.cpp
   # evaluation
   src/evaluation/dtw.cpp
   src/evaluation/motion_samples.cpp
@@ -63,7 +72,16 @@ add_library(reachcast
   src/learning/cross_validation.cpp
   src/learning/demonstration.cpp
   src/learning/ioc.cpp
+  src/learning/learn.cpp
   src/learning/objective.cpp
+  src/learning/sampler.cpp
+  # baselines
+  src/baselines/min_jerk.cpp
+  src/baselines/presets.cpp
+  src/baselines/nearest_neighbour.cpp
+  # baselines (gmm)
+  src/baselines/gmm.cpp
+  src/baselines/gmm_gmr.cpp
 )
 add_library(reachcast::reachcast ALIAS reachcast)
 target_compile_features(reachcast PUBLIC cxx_std_20)
@@ -83,7 +101,9 @@ target_link_libraries(reachcast PUBLIC Threads::Threads)
 add_executable(reachcast_cli
   apps/reachcast/main.cpp
   apps/reachcast/cmd_recordings.cpp
-  apps/reachcast/cmd_features.cpp)
+  apps/reachcast/cmd_features.cpp
+  apps/reachcast/cmd_predict.cpp
+  apps/reachcast/cmd_learn.cpp)
 set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
 target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
 target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)

@@ -12,7 +12,9 @@ int main(int argc, char** argv) {
   reachcast::cli::add_joints(app);
   reachcast::cli::add_limits(app);
   reachcast::cli::add_features(app);
+  reachcast::cli::add_predict(app);
   reachcast::cli::add_demo(app);
+  reachcast::cli::add_learn(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,8 +13,8 @@ QuadraticCost::QuadraticCost(Matrix target, double target_weight, double acceler
     : target_(std::move(target)),
       target_weight_(target_weight),
       acceleration_weight_(acceleration_weight) {
-  check_argument(target_.size() == 0 || target_.rows() == kNumDof,
-                 "QuadraticCost: target has ", target_.rows(), " rows, expected ", kNumDof);
+  check_argument(target_.size() == 0 || target_.rows() == kNumDof, "QuadraticCost: target has ",
+                 target_.rows(), " rows, expected ", kNumDof);
   check_argument(target_weight >= 0 && acceleration_weight >= 0,
                  "QuadraticCost: weights must be >= 0");
 }
@@ -23,7 +23,8 @@ std::unique_ptr<CostWorkspace> QuadraticCost::make_workspace(int) const {
   return std::make_unique<CostWorkspace>();
 }
 
-double QuadraticCost::evaluate(const Trajectory& trajectory, CostWorkspace*,
+double QuadraticCost::evaluate(const Trajectory& trajectory,
+                               CostWorkspace*,
                                Eigen::Ref<Vector> per_waypoint) const {
   const Matrix& x = trajectory.positions;
   const Index n = x.cols();

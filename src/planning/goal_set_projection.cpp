@@ -22,17 +22,21 @@ std::string format_error(double metres) {
 
 std::string to_string(GoalSetStatus status) {
   switch (status) {
-    case GoalSetStatus::converged: return "converged";
-    case GoalSetStatus::max_steps: return "max_steps";
-    case GoalSetStatus::stalled: return "stalled";
-    case GoalSetStatus::limits_failed: return "limits_failed";
+    case GoalSetStatus::converged:
+      return "converged";
+    case GoalSetStatus::max_steps:
+      return "max_steps";
+    case GoalSetStatus::stalled:
+      return "stalled";
+    case GoalSetStatus::limits_failed:
+      return "limits_failed";
   }
   return "unknown";
 }
 
 void GoalSetOptions::validate() const {
-  check_argument(std::isfinite(tolerance) && tolerance > 0, "GoalSetOptions::tolerance = ",
-                 tolerance, ". Violated constraint: tolerance > 0");
+  check_argument(std::isfinite(tolerance) && tolerance > 0,
+                 "GoalSetOptions::tolerance = ", tolerance, ". Violated constraint: tolerance > 0");
   check_argument(std::isfinite(step_size) && step_size > 0 && step_size <= 1,
                  "GoalSetOptions::step_size = ", step_size,
                  ". Violated constraint: 0 < step_size <= 1");
@@ -53,7 +57,8 @@ std::string GoalSetResult::brief_report() const {
   return report;
 }
 
-GoalSetProjection::GoalSetProjection(const HumanModel& model, const TrajectoryMetric& metric,
+GoalSetProjection::GoalSetProjection(const HumanModel& model,
+                                     const TrajectoryMetric& metric,
                                      GoalSetOptions options)
     : model_(&model), column_(metric.last_column()), options_(options) {
   check_argument(metric.end() == EndCondition::free,
@@ -68,18 +73,32 @@ GoalSetProjection::Workspace GoalSetProjection::make_workspace() const {
   return ws;
 }
 
-void GoalSetProjection::direction(const Configuration& q, const Vector3& goal,
-                                  const JointLimits* limits, Workspace* ws, Vector3* e,
+void GoalSetProjection::direction(const Eigen::Ref<const Matrix>& positions,
+                                  const Vector3& goal,
+                                  const JointLimits* limits,
+                                  Workspace* ws,
+                                  Vector3* e,
                                   Configuration* v) const {
+  const Index n = positions.cols();
+  const Configuration q = positions.col(n - 1);
   forward_kinematics(*model_, q, &ws->fk);
   *e = ws->fk.point(Point::palm) - goal;
   palm_jacobian(*model_, ws->fk, &ws->jacobian);
   auto& j = ws->jacobian;
   for (int d = 0; d < kNumDof; ++d) {
-    if (!options_.movable[d]) j.col(d).setZero();
+    ws->at_lower[d] = ws->at_upper[d] = false;
+    if (!options_.movable[d]) {
+      j.col(d).setZero();
+    } else if (limits && limits->bounded(d)) {
+      ws->at_lower[d] = q[d] <= limits->lower[d] + kAtBound;
+      ws->at_upper[d] = q[d] >= limits->upper[d] - kAtBound;
+    }
   }
   const double s = column_[column_.size() - 1];
-  // Zero the columns of DoFs at a bound that the step would push outward, then recompute.
+  auto outward = [&](int d) {
+    return ((*v)[d] > 0 && ws->at_upper[d]) || ((*v)[d] < 0 && ws->at_lower[d]);
+  };
+  // Zero the columns of DoFs the step would push through a bound, then recompute.
   for (int pass = 0; pass < 4; ++pass) {
     const Matrix3 m = s * j * j.transpose() + options_.damping * Matrix3::Identity();
     const Vector3 y = m.ldlt().solve(*e);
@@ -87,28 +106,23 @@ void GoalSetProjection::direction(const Configuration& q, const Vector3& goal,
     if (!limits) return;
     bool changed = false;
     for (int d = 0; d < kNumDof; ++d) {
-      if ((*v)[d] == 0.0 || !limits->bounded(d)) continue;
-      const bool at_upper = q[d] >= limits->upper[d] - kAtBound && (*v)[d] > 0;
-      const bool at_lower = q[d] <= limits->lower[d] + kAtBound && (*v)[d] < 0;
-      if (at_upper || at_lower) {
+      if ((*v)[d] != 0.0 && outward(d)) {
         j.col(d).setZero();
         changed = true;
       }
     }
     if (!changed) return;
   }
-  // Still pushing outward after the passes: drop those components.
-  for (int d = 0; d < kNumDof; ++d) {
-    if (limits->bounded(d) && ((q[d] >= limits->upper[d] - kAtBound && (*v)[d] > 0) ||
-                               (q[d] <= limits->lower[d] + kAtBound && (*v)[d] < 0))) {
-      (*v)[d] = 0.0;
-    }
+  for (int d = 0; d < kNumDof; ++d) {  // still outward after the passes: drop them
+    if (outward(d)) (*v)[d] = 0.0;
   }
 }
 
 double GoalSetProjection::linearized_step(const Eigen::Ref<const Matrix>& positions,
-                                          const Vector3& goal, const JointLimits* limits,
-                                          Workspace* ws, Eigen::Ref<Matrix> delta) const {
+                                          const Vector3& goal,
+                                          const JointLimits* limits,
+                                          Workspace* ws,
+                                          Eigen::Ref<Matrix> delta) const {
   const Index n = column_.size();
   check_argument(positions.rows() == kNumDof && positions.cols() == n && delta.rows() == kNumDof &&
                      delta.cols() == n,
@@ -116,12 +130,13 @@ double GoalSetProjection::linearized_step(const Eigen::Ref<const Matrix>& positi
                  " x ", n);
   Vector3 e;
   Configuration v;
-  direction(positions.col(n - 1), goal, limits, ws, &e, &v);
+  direction(positions, goal, limits, ws, &e, &v);
   delta.noalias() = v * column_.transpose();
   return e.norm();
 }
 
-GoalSetResult GoalSetProjection::project(Eigen::Ref<Matrix> positions, const Vector3& goal,
+GoalSetResult GoalSetProjection::project(Eigen::Ref<Matrix> positions,
+                                         const Vector3& goal,
                                          const JointLimits* limits,
                                          const JointLimitProjection* limit_projection,
                                          Workspace* ws) const {
@@ -145,7 +160,7 @@ GoalSetResult GoalSetProjection::project(Eigen::Ref<Matrix> positions, const Vec
       }
     }
     const Configuration q = positions.col(n - 1);
-    direction(q, goal, limits, ws, &e, &v);
+    direction(positions, goal, limits, ws, &e, &v);
     result.goal_error = e.norm();
     if (result.goal_error <= options_.tolerance) {
       result.status = GoalSetStatus::converged;

@@ -20,9 +20,12 @@ bool at_bound_outward(const JointLimits& limits, const Configuration& q, int d, 
 
 std::string to_string(IkStatus status) {
   switch (status) {
-    case IkStatus::converged: return "converged";
-    case IkStatus::iteration_limit: return "iteration_limit";
-    case IkStatus::stalled: return "stalled";
+    case IkStatus::converged:
+      return "converged";
+    case IkStatus::iteration_limit:
+      return "iteration_limit";
+    case IkStatus::stalled:
+      return "stalled";
   }
   return "unknown";
 }
@@ -48,8 +51,7 @@ std::string IkResult::brief_report() const {
 }
 
 double arm_reach(const HumanModel& model, const Configuration& q) {
-  return std::abs(q[dof::kArmTrans]) + std::abs(q[dof::kForeArmTrans]) +
-         model.palm_offset().norm();
+  return std::abs(q[dof::kArmTrans]) + std::abs(q[dof::kForeArmTrans]) + model.palm_offset().norm();
 }
 
 double held_pelvis_reach(const HumanModel& model, const Configuration& q) {
@@ -58,10 +60,13 @@ double held_pelvis_reach(const HumanModel& model, const Configuration& q) {
   return (fk.point(Point::shoulder) - fk.point(Point::torso)).norm() + arm_reach(model, q);
 }
 
-void check_goal_reachable(const HumanModel& model, const Configuration& start,
-                          const Vector3& goal, double slack) {
-  check_input(start.allFinite(), "start configuration has a non-finite value; every DoF must be "
-                                 "a finite number");
+void check_goal_reachable(const HumanModel& model,
+                          const Configuration& start,
+                          const Vector3& goal,
+                          double slack) {
+  check_input(start.allFinite(),
+              "start configuration has a non-finite value; every DoF must be "
+              "a finite number");
   check_input(goal.allFinite(), "goal point (", goal.x(), ", ", goal.y(), ", ", goal.z(),
               ") is not finite");
   KinematicsData fk;
@@ -69,14 +74,22 @@ void check_goal_reachable(const HumanModel& model, const Configuration& start,
   const double distance = (goal - fk.point(Point::torso)).norm();
   const double reach = held_pelvis_reach(model, start);
   check_input(distance <= reach + slack, "goal point (", goal.x(), ", ", goal.y(), ", ", goal.z(),
-              ") is ", distance, " m from the torso at the start configuration, but the arm "
-              "reaches at most ", reach, " m from there (torso-to-shoulder + upper arm + forearm + "
-              "hand) plus ", slack, " m of pelvis travel; check the goal and that it is in the "
+              ") is ", distance,
+              " m from the torso at the start configuration, but the arm "
+              "reaches at most ",
+              reach,
+              " m from there (torso-to-shoulder + upper arm + forearm + "
+              "hand) plus ",
+              slack,
+              " m of pelvis travel; check the goal and that it is in the "
               "world frame of the recording");
 }
 
-IkResult solve_ik(const HumanModel& model, const Configuration& start, const Vector3& goal,
-                  const JointLimits& limits, const IkOptions& options) {
+IkResult solve_ik(const HumanModel& model,
+                  const Configuration& start,
+                  const Vector3& goal,
+                  const JointLimits& limits,
+                  const IkOptions& options) {
   options.validate();
   check_goal_reachable(model, start, goal);
   KinematicsData fk;
@@ -105,8 +118,7 @@ IkResult solve_ik(const HumanModel& model, const Configuration& start, const Vec
     }
     Configuration dq;
     for (int pass = 0; pass < 4; ++pass) {
-      const Matrix3 m =
-          jacobian * jacobian.transpose() + options.damping * Matrix3::Identity();
+      const Matrix3 m = jacobian * jacobian.transpose() + options.damping * Matrix3::Identity();
       dq = jacobian.transpose() * m.ldlt().solve(e);
       bool changed = false;
       for (int d = 0; d < kNumDof; ++d) {
@@ -155,7 +167,9 @@ IkResult solve_ik(const HumanModel& model, const Configuration& start, const Vec
   return result;
 }
 
-Trajectory straight_line(const Configuration& start, const Configuration& end, int num_waypoints,
+Trajectory straight_line(const Configuration& start,
+                         const Configuration& end,
+                         int num_waypoints,
                          double duration) {
   check_input(num_waypoints >= 2, "straight_line(): num_waypoints = ", num_waypoints,
               ", expected at least 2");

@@ -21,20 +21,28 @@ void gradient(const BandMatrix& a, const double* x, const double* t, double* dif
 
 std::string to_string(BoxQpStatus status) {
   switch (status) {
-    case BoxQpStatus::optimal: return "optimal";
-    case BoxQpStatus::infeasible: return "infeasible";
-    case BoxQpStatus::iteration_limit: return "iteration_limit";
-    case BoxQpStatus::not_positive_definite: return "not_positive_definite";
+    case BoxQpStatus::optimal:
+      return "optimal";
+    case BoxQpStatus::infeasible:
+      return "infeasible";
+    case BoxQpStatus::iteration_limit:
+      return "iteration_limit";
+    case BoxQpStatus::not_positive_definite:
+      return "not_positive_definite";
   }
   return "unknown";
 }
 
 std::string to_string(JointLimitStatus status) {
   switch (status) {
-    case JointLimitStatus::within_limits: return "within_limits";
-    case JointLimitStatus::projected: return "projected";
-    case JointLimitStatus::not_converged: return "not_converged";
-    case JointLimitStatus::infeasible: return "infeasible";
+    case JointLimitStatus::within_limits:
+      return "within_limits";
+    case JointLimitStatus::projected:
+      return "projected";
+    case JointLimitStatus::not_converged:
+      return "not_converged";
+    case JointLimitStatus::infeasible:
+      return "infeasible";
   }
   return "unknown";
 }
@@ -52,10 +60,13 @@ void BoxQpWorkspace::reserve(int size, int bandwidth) {
   if (reduced.cols() < size || reduced.rows() != bandwidth + 1) reduced.resize(bandwidth + 1, size);
 }
 
-BoxQpResult solve_box_qp(const BandMatrix& a, const Eigen::Ref<const Vector>& target,
+BoxQpResult solve_box_qp(const BandMatrix& a,
+                         const Eigen::Ref<const Vector>& target,
                          const Eigen::Ref<const Vector>& lower,
-                         const Eigen::Ref<const Vector>& upper, Eigen::Ref<Vector> x,
-                         BoxQpWorkspace* ws, int max_iterations) {
+                         const Eigen::Ref<const Vector>& upper,
+                         Eigen::Ref<Vector> x,
+                         BoxQpWorkspace* ws,
+                         int max_iterations) {
   const int n = a.size(), b = a.bandwidth;
   check_argument(target.size() == n && lower.size() == n && upper.size() == n && x.size() == n,
                  "solve_box_qp(): vectors must have the metric's size ", n);
@@ -101,87 +112,143 @@ BoxQpResult solve_box_qp(const BandMatrix& a, const Eigen::Ref<const Vector>& ta
   }
   const double multiplier_tol = 1e-11 * a_max * std::max(shift, 1e-300);
 
-  bool need_solve = true;
-  while (true) {
-    if (need_solve) {
-      if (result.iterations >= max_iterations) {
-        result.status = BoxQpStatus::iteration_limit;
-        break;
+  // Newton step on the free variables with the others held: A_FF p_F = −g_F. Returns the number
+  // of free variables (p in ws->step, compact), or −1 if A_FF is not positive definite.
+  auto subspace_step = [&]() {
+    ++result.iterations;
+    gradient(a, x.data(), t, diff, g);
+    int nf = 0;
+    for (int i = 0; i < n; ++i) {
+      if (state[i] == kFree) ws->free_index[nf++] = i;
+    }
+    if (nf == 0) return 0;
+    const int* f = ws->free_index.data();
+    auto reduced = ws->reduced.leftCols(nf);
+    for (int c = 0; c < nf; ++c) {
+      for (int k = 0; k <= b; ++k) {
+        reduced(k, c) = (c + k < nf && f[c + k] - f[c] <= b) ? a(f[c + k], f[c]) : 0.0;
       }
-      ++result.iterations;
-      // Subspace minimiser with the working set held: A_FF p_F = −g_F.
-      gradient(a, x.data(), t, diff, g);
-      int nf = 0;
-      for (int i = 0; i < n; ++i) {
-        if (state[i] == kFree) ws->free_index[nf++] = i;
+      p[c] = -g[f[c]];
+    }
+    if (!band_cholesky(reduced)) return -1;
+    band_cholesky_solve(reduced, p);
+    return nf;
+  };
+
+  // Phase 1 (dual, like the original's Goldfarb–Idnani QP): from the unconstrained minimiser
+  // x = target, hold the most violated variable at its bound, re-solve, release held variables
+  // whose multiplier has the wrong sign, and repeat. The trajectory metric is smooth, so the
+  // optimum usually holds far fewer variables than violate the bounds at first (a 2 cm excess
+  // over 4 waypoints is best absorbed by a smooth shift touching the bound once); this finds it
+  // in about as many factorisations as there are held variables.
+  for (int i = 0; i < n; ++i) {
+    if (state[i] != kFixed) state[i] = kFree, x[i] = t[i];
+  }
+  const int dual_cap = std::min(max_iterations, 2 * n + 10);
+  bool solved = false;
+  while (result.iterations < dual_cap) {
+    const int nf = subspace_step();
+    if (nf < 0) {
+      result.status = BoxQpStatus::not_positive_definite;
+      return result;
+    }
+    for (int c = 0; c < nf; ++c) x[ws->free_index[c]] += p[c];
+    gradient(a, x.data(), t, diff, g);
+    // Release the held variable with the most negative multiplier, if any.
+    double worst = -multiplier_tol;
+    int release = -1;
+    for (int i = 0; i < n; ++i) {
+      const double mu = state[i] == kAtLower ? g[i] : (state[i] == kAtUpper ? -g[i] : 0.0);
+      if (mu < worst) worst = mu, release = i;
+    }
+    if (release >= 0) {
+      state[release] = kFree;
+      continue;
+    }
+    // Hold the most violated free variable, if any.
+    double violation = 0.0;
+    int hold = -1;
+    for (int i = 0; i < n; ++i) {
+      if (state[i] != kFree) continue;
+      const double v = std::max(lower[i] - x[i], x[i] - upper[i]);
+      if (v > violation) violation = v, hold = i;
+    }
+    if (hold < 0) {
+      solved = true;
+      break;
+    }
+    state[hold] = x[hold] < lower[hold] ? kAtLower : kAtUpper;
+    x[hold] = state[hold] == kAtLower ? lower[hold] : upper[hold];
+  }
+
+  // Phase 2 (fallback, finite): primal active set from the clamped iterate, every iterate
+  // feasible: step to the subspace minimiser or to the first bound in the way; at a subspace
+  // minimiser release the bound with the most negative multiplier.
+  if (!solved) {
+    for (int i = 0; i < n; ++i) {
+      if (state[i] != kFree) continue;
+      if (x[i] <= lower[i])
+        state[i] = kAtLower, x[i] = lower[i];
+      else if (x[i] >= upper[i])
+        state[i] = kAtUpper, x[i] = upper[i];
+    }
+  }
+  while (!solved) {
+    if (result.iterations >= max_iterations) {
+      result.status = BoxQpStatus::iteration_limit;
+      break;
+    }
+    const int nf = subspace_step();
+    if (nf < 0) {
+      result.status = BoxQpStatus::not_positive_definite;
+      break;
+    }
+    if (nf > 0) {
+      const int* f = ws->free_index.data();
+      double alpha = 1.0;
+      int blocking = -1, blocking_state = kFree;
+      for (int c = 0; c < nf; ++c) {
+        const int i = f[c];
+        if (p[c] > 0 && x[i] + p[c] > upper[i]) {
+          const double step = (upper[i] - x[i]) / p[c];
+          if (step < alpha) alpha = step, blocking = i, blocking_state = kAtUpper;
+        } else if (p[c] < 0 && x[i] + p[c] < lower[i]) {
+          const double step = (lower[i] - x[i]) / p[c];
+          if (step < alpha) alpha = step, blocking = i, blocking_state = kAtLower;
+        }
       }
-      if (nf > 0) {
-        const int* f = ws->free_index.data();
-        auto reduced = ws->reduced.leftCols(nf);
-        for (int c = 0; c < nf; ++c) {
-          for (int k = 0; k <= b; ++k) {
-            reduced(k, c) = (c + k < nf && f[c + k] - f[c] <= b) ? a(f[c + k], f[c]) : 0.0;
-          }
-          p[c] = -g[f[c]];
-        }
-        if (!band_cholesky(reduced)) {
-          result.status = BoxQpStatus::not_positive_definite;
-          break;
-        }
-        band_cholesky_solve(reduced, p);
-        // Longest feasible fraction of the step.
-        double alpha = 1.0;
-        int blocking = -1, blocking_state = kFree;
-        for (int c = 0; c < nf; ++c) {
-          const int i = f[c];
-          if (p[c] > 0 && x[i] + p[c] > upper[i]) {
-            const double s = (upper[i] - x[i]) / p[c];
-            if (s < alpha) alpha = s, blocking = i, blocking_state = kAtUpper;
-          } else if (p[c] < 0 && x[i] + p[c] < lower[i]) {
-            const double s = (lower[i] - x[i]) / p[c];
-            if (s < alpha) alpha = s, blocking = i, blocking_state = kAtLower;
-          }
-        }
-        alpha = std::max(alpha, 0.0);
-        for (int c = 0; c < nf; ++c) {
-          const int i = f[c];
-          x[i] = std::clamp(x[i] + alpha * p[c], lower[i], upper[i]);
-        }
-        if (blocking >= 0) {
-          x[blocking] = blocking_state == kAtUpper ? upper[blocking] : lower[blocking];
-          state[blocking] = blocking_state;
-          continue;
-        }
+      alpha = std::max(alpha, 0.0);
+      for (int c = 0; c < nf; ++c) {
+        const int i = f[c];
+        x[i] = std::clamp(x[i] + alpha * p[c], lower[i], upper[i]);
+      }
+      if (blocking >= 0) {
+        x[blocking] = blocking_state == kAtUpper ? upper[blocking] : lower[blocking];
+        state[blocking] = blocking_state;
+        continue;
       }
     }
-    // At the subspace minimiser: release the bound with the most negative multiplier, if any.
     gradient(a, x.data(), t, diff, g);
     double worst = -multiplier_tol;
     int release = -1;
     for (int i = 0; i < n; ++i) {
-      double mu;
-      if (state[i] == kAtLower) {
-        mu = g[i];
-      } else if (state[i] == kAtUpper) {
-        mu = -g[i];
-      } else {
-        continue;
-      }
+      const double mu = state[i] == kAtLower ? g[i] : (state[i] == kAtUpper ? -g[i] : 0.0);
       if (mu < worst) worst = mu, release = i;
     }
     if (release < 0) break;
     state[release] = kFree;
-    need_solve = true;
   }
   for (int i = 0; i < n; ++i) result.num_active += state[i] != kFree;
   return result;
 }
 
 void JointLimitProjectionOptions::validate() const {
-  check_argument(std::isfinite(margin) && margin >= 0, "JointLimitProjectionOptions::margin = ",
-                 margin, ". Violated constraint: margin >= 0 and finite");
-  check_argument(max_iterations >= 0, "JointLimitProjectionOptions::max_iterations = ",
-                 max_iterations, ". Violated constraint: max_iterations >= 0");
+  check_argument(std::isfinite(margin) && margin >= 0,
+                 "JointLimitProjectionOptions::margin = ", margin,
+                 ". Violated constraint: margin >= 0 and finite");
+  check_argument(max_iterations >= 0,
+                 "JointLimitProjectionOptions::max_iterations = ", max_iterations,
+                 ". Violated constraint: max_iterations >= 0");
 }
 
 std::string JointLimitResult::brief_report() const {

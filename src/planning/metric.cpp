@@ -41,8 +41,9 @@ Matrix finite_difference_matrix(int num_variables, SmoothnessOrder order) {
 }
 
 BandMatrix finite_difference_precision(int num_variables, SmoothnessOrder order) {
-  check_argument(num_variables > 0, "finite_difference_precision(): num_variables = ",
-                 num_variables, ", expected > 0");
+  check_argument(num_variables > 0,
+                 "finite_difference_precision(): num_variables = ", num_variables,
+                 ", expected > 0");
   const Vector s = finite_difference_stencil(order);
   const int taps = int(s.size());
   Vector autocorrelation = Vector::Zero(taps);
@@ -54,7 +55,9 @@ BandMatrix finite_difference_precision(int num_variables, SmoothnessOrder order)
                               autocorrelation.head(std::min(taps, num_variables)).eval());
 }
 
-TrajectoryMetric::TrajectoryMetric(int num_waypoints, SmoothnessOrder order, EndCondition end,
+TrajectoryMetric::TrajectoryMetric(int num_waypoints,
+                                   SmoothnessOrder order,
+                                   EndCondition end,
                                    int free_offset)
     : num_waypoints_(num_waypoints), order_(order), end_(end), free_offset_(free_offset) {
   check_argument(num_waypoints >= 3, "TrajectoryMetric: num_waypoints = ", num_waypoints,
@@ -85,11 +88,14 @@ TrajectoryMetric::TrajectoryMetric(int num_waypoints, SmoothnessOrder order, End
     }
   }
 
+  inverse_diagonal_ = upper_.row(0).transpose().cwiseInverse();
+
   precision_ = BandMatrix(num_free_, b);
   for (int j = 0; j < num_free_; ++j) {
     for (int i = j; i <= std::min(num_free_ - 1, j + b); ++i) {
       double s = 0;
-      for (int m = i; m <= std::min(j + b, num_free_ - 1); ++m) s += upper_(m - i, i) * upper_(m - j, j);
+      for (int m = i; m <= std::min(j + b, num_free_ - 1); ++m)
+        s += upper_(m - i, i) * upper_(m - j, j);
       precision_.lower(i - j, j) = s;
     }
   }
@@ -112,8 +118,8 @@ TrajectoryMetric::TrajectoryMetric(int num_waypoints, SmoothnessOrder order, End
 }
 
 TrajectoryMetric TrajectoryMetric::stomp(int num_waypoints, double free_end_ratio) {
-  check_argument(free_end_ratio > 0, "TrajectoryMetric::stomp(): free_end_ratio = ",
-                 free_end_ratio, ", expected > 0");
+  check_argument(free_end_ratio > 0, "TrajectoryMetric::stomp(): free_end_ratio = ", free_end_ratio,
+                 ", expected > 0");
   return TrajectoryMetric(num_waypoints, SmoothnessOrder::acceleration, EndCondition::free,
                           int(std::lround(num_waypoints / free_end_ratio)));
 }
@@ -122,59 +128,55 @@ TrajectoryMetric TrajectoryMetric::ioc(int num_waypoints) {
   return TrajectoryMetric(num_waypoints, SmoothnessOrder::jerk, EndCondition::free, num_waypoints);
 }
 
-void TrajectoryMetric::solve_upper(double* v, Index stride) const {
+void TrajectoryMetric::solve_upper(Eigen::Ref<Matrix> v) const {
   const int b = bandwidth_;
   for (int m = num_free_ - 1; m >= 0; --m) {
-    double s = v[m * stride];
-    for (int k = 1; k <= b && m + k < num_free_; ++k) s -= upper_(k, m) * v[(m + k) * stride];
-    v[m * stride] = s / upper_(0, m);
+    auto col = v.col(m + 1);
+    for (int k = 1; k <= b && m + k < num_free_; ++k) col -= upper_(k, m) * v.col(m + 1 + k);
+    col *= inverse_diagonal_[m];
   }
 }
 
-void TrajectoryMetric::solve_upper_transposed(double* v, Index stride) const {
+void TrajectoryMetric::solve_upper_transposed(Eigen::Ref<Matrix> v) const {
   const int b = bandwidth_;
   for (int m = 0; m < num_free_; ++m) {
-    double s = v[m * stride];
-    for (int k = 1; k <= b && m - k >= 0; ++k) s -= upper_(k, m - k) * v[(m - k) * stride];
-    v[m * stride] = s / upper_(0, m);
+    auto col = v.col(m + 1);
+    for (int k = 1; k <= b && m - k >= 0; ++k) col -= upper_(k, m - k) * v.col(m + 1 - k);
+    col *= inverse_diagonal_[m];
   }
 }
 
-void TrajectoryMetric::sample(RandomStream& rng, const Eigen::Ref<const Vector>& sigma,
+void TrajectoryMetric::sample(RandomStream& rng,
+                              const Eigen::Ref<const Vector>& sigma,
                               Eigen::Ref<Matrix> noise) const {
   check_argument(noise.cols() == num_waypoints_ && sigma.size() == noise.rows(),
                  "TrajectoryMetric::sample(): noise is ", noise.rows(), " x ", noise.cols(),
                  " and sigma has ", sigma.size(), " entries; expected rows x ", num_waypoints_,
                  " and one sigma per row");
-  const Index stride = noise.outerStride();
-  noise.setZero();
-  for (Index r = 0; r < noise.rows(); ++r) {
-    double* x = &noise(r, 1);
-    for (int m = 0; m < num_free_; ++m) x[m * stride] = rng.normal();
-    solve_upper_transposed(x, stride);
-    for (int m = 0; m < num_free_; ++m) x[m * stride] *= sigma[r];
+  const Index rows = noise.rows();
+  noise.col(0).setZero();
+  for (int m = 0; m < num_free_; ++m) {
+    for (Index r = 0; r < rows; ++r) noise(r, m + 1) = rng.normal();
   }
+  for (int j = num_free_ + 1; j < num_waypoints_; ++j) noise.col(j).setZero();
+  solve_upper_transposed(noise);
+  for (int m = 1; m <= num_free_; ++m) noise.col(m).array() *= sigma.array();
 }
 
 void TrajectoryMetric::apply_covariance(Eigen::Ref<Matrix> values) const {
-  check_argument(values.cols() == num_waypoints_, "TrajectoryMetric::apply_covariance(): ",
-                 values.cols(), " columns, expected ", num_waypoints_);
-  const Index stride = values.outerStride();
-  for (Index r = 0; r < values.rows(); ++r) {
-    double* x = &values(r, 1);
-    solve_upper(x, stride);
-    solve_upper_transposed(x, stride);
-    values(r, 0) = 0.0;
-    if (end_ == EndCondition::fixed) values(r, num_waypoints_ - 1) = 0.0;
-  }
+  check_argument(values.cols() == num_waypoints_,
+                 "TrajectoryMetric::apply_covariance(): ", values.cols(), " columns, expected ",
+                 num_waypoints_);
+  solve_upper(values);
+  solve_upper_transposed(values);
+  values.col(0).setZero();
+  for (int j = num_free_ + 1; j < num_waypoints_; ++j) values.col(j).setZero();
 }
 
 void TrajectoryMetric::smooth(Eigen::Ref<Matrix> update) const {
   check_argument(update.cols() == num_waypoints_, "TrajectoryMetric::smooth(): ", update.cols(),
                  " columns, expected ", num_waypoints_);
-  for (Index r = 0; r < update.rows(); ++r) {
-    for (int p = 0; p < num_waypoints_; ++p) update(r, p) *= column_scale_[p];
-  }
+  for (int p = 0; p < num_waypoints_; ++p) update.col(p) *= column_scale_[p];
   apply_covariance(update);
 }
 

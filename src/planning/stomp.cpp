@@ -22,10 +22,10 @@ TrajectoryMetric make_metric(const StompOptions& o) {
 // One rollout (or the current trajectory) with its per-waypoint costs.
 struct Rollout {
   Trajectory trajectory;
-  Matrix noise;        // kNumDof × N: θ − ξ
-  Vector costs;        // per waypoint
+  Matrix noise;  // kNumDof × N: θ − ξ
+  Vector costs;  // per waypoint
   double total = 0.0;
-  bool valid = true;   // projections succeeded
+  bool valid = true;  // projections succeeded
 };
 
 // Per-worker scratch.
@@ -45,19 +45,24 @@ double palm_error(const HumanModel& model, const Configuration& q, const Vector3
 
 std::string to_string(StompStatus status) {
   switch (status) {
-    case StompStatus::converged: return "converged";
-    case StompStatus::iteration_limit: return "iteration_limit";
-    case StompStatus::goal_not_reached: return "goal_not_reached";
-    case StompStatus::start_in_collision: return "start_in_collision";
-    case StompStatus::invalid_start: return "invalid_start";
+    case StompStatus::converged:
+      return "converged";
+    case StompStatus::iteration_limit:
+      return "iteration_limit";
+    case StompStatus::goal_not_reached:
+      return "goal_not_reached";
+    case StompStatus::start_in_collision:
+      return "start_in_collision";
+    case StompStatus::invalid_start:
+      return "invalid_start";
   }
   return "unknown";
 }
 
 void StompOptions::validate() const {
   auto check = [](bool ok, const char* field, double value, const char* constraint) {
-    check_argument(ok, "StompOptions::", field, " = ", value, ". Violated constraint: ",
-                   constraint);
+    check_argument(ok, "StompOptions::", field, " = ", value,
+                   ". Violated constraint: ", constraint);
   };
   check(num_waypoints >= 3, "num_waypoints", num_waypoints, "num_waypoints >= 3");
   check(max_iterations >= 0, "max_iterations", max_iterations, "max_iterations >= 0");
@@ -70,10 +75,9 @@ void StompOptions::validate() const {
         "noise_stddev >= 0");
   check(std::isfinite(free_end_ratio) && free_end_ratio > 0, "free_end_ratio", free_end_ratio,
         "free_end_ratio > 0");
-  check(convergence_window > 0, "convergence_window", convergence_window,
-        "convergence_window > 0");
-  check(std::isfinite(convergence_tolerance) && convergence_tolerance >= 0,
-        "convergence_tolerance", convergence_tolerance, "convergence_tolerance >= 0");
+  check(convergence_window > 0, "convergence_window", convergence_window, "convergence_window > 0");
+  check(std::isfinite(convergence_tolerance) && convergence_tolerance >= 0, "convergence_tolerance",
+        convergence_tolerance, "convergence_tolerance >= 0");
   check(std::isfinite(goal_tolerance) && goal_tolerance > 0, "goal_tolerance", goal_tolerance,
         "goal_tolerance > 0");
   check(num_threads >= 0, "num_threads", num_threads, "num_threads >= 0");
@@ -84,10 +88,11 @@ void StompOptions::validate() const {
 
 std::string StompResult::brief_report() const {
   char buffer[256];
-  std::snprintf(buffer, sizeof buffer,
-                "STOMP: %s after %d iteration(s), cost %.6g, goal error %.2f mm, %.1f ms, seed %llu",
-                to_string(status).c_str(), iterations, cost, goal_error * 1e3,
-                elapsed_seconds * 1e3, static_cast<unsigned long long>(seed));
+  std::snprintf(
+      buffer, sizeof buffer,
+      "STOMP: %s after %d iteration(s), cost %.6g, goal error %.2f mm, %.1f ms, seed %llu",
+      to_string(status).c_str(), iterations, cost, goal_error * 1e3, elapsed_seconds * 1e3,
+      static_cast<unsigned long long>(seed));
   std::string report = buffer;
   if (!message.empty()) report += "; " + message;
   return report;
@@ -123,7 +128,9 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
   if (goal_set || !problem.initial) check_goal_reachable(*model_, problem.start, problem.goal);
 
   StompResult result;
-  result.seed = options_.seed;
+  const std::uint64_t seed = problem.seed.value_or(options_.seed);
+  const int max_iterations = problem.max_iterations.value_or(options_.max_iterations);
+  result.seed = seed;
   const double dt = problem.duration / double(n - 1);
   auto finish = [&](StompStatus status, std::string message) {
     result.status = status;
@@ -147,7 +154,7 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
     result.trajectory = straight_line(problem.start, problem.start, n, problem.duration);
     return finish(StompStatus::invalid_start, "the start configuration is outside the limits");
   }
-  if (cost.in_collision(problem.start, main.cost.get())) {
+  if (options_.check_start_collision && cost.in_collision(problem.start, main.cost.get())) {
     result.trajectory = straight_line(problem.start, problem.start, n, problem.duration);
     return finish(StompStatus::start_in_collision, "the cost reports the start in collision");
   }
@@ -159,7 +166,15 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
     current.trajectory.dt = dt;
     current.trajectory.positions.col(0) = problem.start;
   } else {
-    const IkResult ik = solve_ik(*model_, problem.start, problem.goal, limits, options_.ik);
+    IkResult ik = solve_ik(*model_, problem.start, problem.goal, limits, options_.ik);
+    if (!ik.usable() && options_.ik_pelvis_fallback) {
+      IkOptions leaning = options_.ik;
+      for (int d : {dof::kPelvisTransX, dof::kPelvisTransY, dof::kPelvisTransZ}) {
+        leaning.movable[d] = true;
+      }
+      const IkResult second = solve_ik(*model_, problem.start, problem.goal, limits, leaning);
+      if (second.usable() || second.goal_error < ik.goal_error) ik = second;
+    }
     current.trajectory = straight_line(problem.start, ik.configuration, n, problem.duration);
     if (!ik.usable()) result.message = ik.brief_report();
   }
@@ -171,16 +186,17 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
     bool ok = limit_projection_.project(positions, limits, &w.limits).usable();
     if (goal_projection_) {
       ok = goal_projection_->project(positions, problem.goal, &limits, &limit_projection_, &w.goal)
-               .usable() && ok;
+               .usable() &&
+           ok;
     }
     return ok;
   };
   current.valid = project(current.trajectory.positions, main);
   current.total = cost.evaluate(current.trajectory, main.cost.get(), current.costs);
 
+  // Best so far among trajectories that satisfy the projections (+∞ until there is one).
   Trajectory best = current.trajectory;
-  double best_cost = current.total;
-  bool best_valid = current.valid;
+  double best_cost = current.valid ? current.total : INFINITY;
   result.cost_history.push_back(current.total);
   result.best_cost_history.push_back(best_cost);
 
@@ -206,7 +222,7 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
   int num_previous = 0;  // rollouts of the previous iteration available for reuse
 
   StompStatus status = StompStatus::iteration_limit;
-  for (int it = 0; it < options_.max_iterations; ++it) {
+  for (int it = 0; it < max_iterations; ++it) {
     // Carry the best rollouts of the previous iteration into the last slots (swaps only).
     const int reused = std::min(options_.num_reused_rollouts, num_previous);
     const int fresh = k_total - reused;
@@ -223,7 +239,7 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
     parallel_for(fresh, threads, [&](int k, int worker) {
       Rollout& r = rollouts[k];
       Worker& w = workers[worker];
-      RandomStream rng(options_.seed, std::uint64_t(it), std::uint64_t(k));
+      RandomStream rng(seed, std::uint64_t(it), std::uint64_t(k));
       metric_.sample(rng, sigma, r.noise);
       r.trajectory.positions = current.trajectory.positions + r.noise;
       r.valid = project(r.trajectory.positions, w);
@@ -277,12 +293,9 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
     current.trajectory.positions += update;
     current.valid = project(current.trajectory.positions, main);
     current.total = cost.evaluate(current.trajectory, main.cost.get(), current.costs);
-    // Best so far: a trajectory that satisfies the projections beats one that does not.
-    if ((current.valid && !best_valid) ||
-        (current.valid == best_valid && current.total < best_cost)) {
+    if (current.valid && current.total < best_cost) {
       best = current.trajectory;
       best_cost = current.total;
-      best_valid = current.valid;
     }
     result.cost_history.push_back(current.total);
     result.best_cost_history.push_back(best_cost);
@@ -293,13 +306,17 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
     if (options_.convergence_tolerance > 0 && it + 1 >= window) {
       const double before = result.best_cost_history[result.best_cost_history.size() - 1 - window];
       const double improvement = (before - best_cost) / std::max(std::abs(before), 1e-300);
-      if (improvement < options_.convergence_tolerance) {
+      if (std::isfinite(before) && improvement < options_.convergence_tolerance) {
         status = StompStatus::converged;
         break;
       }
     }
   }
 
+  if (!std::isfinite(best_cost)) {  // nothing satisfied the projections: return the last ξ
+    best = current.trajectory;
+    best_cost = current.total;
+  }
   result.trajectory = std::move(best);
   result.cost = best_cost;
   result.goal_error = palm_error(*model_, result.trajectory.positions.col(n - 1), problem.goal);

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "planning/planning_data.hpp"
 #include "reachcast/core/random.hpp"
@@ -55,7 +55,8 @@ TEST_F(GoalSetProjectionTest, LandsOnGoalAndMovesOnlyArmDofsAfterTheStart) {
   const GoalSetResult r = projection.project(positions_, reach_.goal, nullptr, nullptr, &ws);
   ASSERT_EQ(r.status, GoalSetStatus::converged) << r.brief_report();
   EXPECT_LE(r.goal_error, projection.options().tolerance);
-  EXPECT_LE((palm(model_, positions_.col(99)) - reach_.goal).norm(), projection.options().tolerance);
+  EXPECT_LE((palm(model_, positions_.col(99)) - reach_.goal).norm(),
+            projection.options().tolerance);
   EXPECT_LE(r.steps, 10);  // Gauss–Newton: a handful of steps
   EXPECT_EQ(positions_.col(0), before.col(0));
   const DofMask movable = arm_dofs();
@@ -72,24 +73,42 @@ TEST_F(GoalSetProjectionTest, LandsOnGoalAndMovesOnlyArmDofsAfterTheStart) {
   EXPECT_EQ(positions_, once);
 }
 
+// A limit the recorded end lies beyond (on the arm DoF that travels most): the projection reaches
+// the goal with the other DoFs and every waypoint ends within limits.
 TEST_F(GoalSetProjectionTest, WithLimitsEveryWaypointEndsWithinLimits) {
   const GoalSetProjection projection(model_, metric_);
   const JointLimitProjection limit_projection(metric_.fixed_end_precision());
   auto ws = projection.make_workspace();
-  // Push the noise further so the limits bind somewhere.
-  RandomStream rng(9);
-  Matrix noise(kNumDof, 100);
-  metric_.sample(rng, noise_scale(limits_, 20.0), noise);
-  positions_ += noise;
+  JointLimits limits = limits_;
+  int dof = -1;
+  double travel = 0;
+  const DofMask movable = arm_dofs();
+  for (int d = 0; d < kNumDof; ++d) {
+    if (movable[d] && std::abs(reach_.end[d] - reach_.start[d]) > travel) {
+      travel = std::abs(reach_.end[d] - reach_.start[d]);
+      dof = d;
+    }
+  }
+  const double bound = reach_.start[dof] + 0.7 * (reach_.end[dof] - reach_.start[dof]);
+  limits.bounded[dof] = true;
+  if (reach_.end[dof] > reach_.start[dof]) {
+    limits.upper[dof] = bound;
+  } else {
+    limits.lower[dof] = bound;
+  }
+  ASSERT_FALSE(limit_projection.within_limits(positions_, limits));
   const GoalSetResult r =
-      projection.project(positions_, reach_.goal, &limits_, &limit_projection, &ws);
+      projection.project(positions_, reach_.goal, &limits, &limit_projection, &ws);
   ASSERT_EQ(r.status, GoalSetStatus::converged) << r.brief_report();
   for (int i = 1; i < 100; ++i) {
-    EXPECT_TRUE(limits_.contains(positions_.col(i))) << "waypoint " << i;
+    EXPECT_TRUE(limits.contains(positions_.col(i))) << "waypoint " << i;
   }
-  EXPECT_LE((palm(model_, positions_.col(99)) - reach_.goal).norm(), projection.options().tolerance);
+  EXPECT_LE((palm(model_, positions_.col(99)) - reach_.goal).norm(),
+            projection.options().tolerance);
   const Matrix once = positions_;
-  EXPECT_EQ(projection.project(positions_, reach_.goal, &limits_, &limit_projection, &ws).steps, 0);
+  const GoalSetResult again =
+      projection.project(positions_, reach_.goal, &limits, &limit_projection, &ws);
+  EXPECT_EQ(again.steps, 0) << again.brief_report();
   EXPECT_EQ(positions_, once);
 }
 
@@ -151,7 +170,8 @@ TEST_F(GoalSetProjectionTest, LimitColumnsAreZeroedWhenTheStepWouldLeaveTheBound
 
 // The single linearised step equals the solution of the equality-constrained QP
 //   min ½ Δᵀ R Δ  s.t.  J Δ_N = −e
-// with R = blockdiag over the movable DoFs of the metric Σ⁻¹, solved densely through its KKT system.
+// with R = blockdiag over the movable DoFs of the metric Σ⁻¹, solved densely through its KKT
+// system.
 TEST(GoalSetProjection, LinearizedStepSolvesTheEqualityConstrainedQp) {
   const HumanModel model = HumanModel::load_default();
   const TrajectoryMetric metric = TrajectoryMetric::stomp(30);
@@ -174,7 +194,8 @@ TEST(GoalSetProjection, LinearizedStepSolvesTheEqualityConstrainedQp) {
     q[dof::kArmTrans] = 0.3;
     q[dof::kForeArmTrans] = 0.25;
     for (int i = 0; i < 30; ++i) positions.col(i) = q;
-    const Vector3 goal = palm(model, q) + Vector3(0.1 * rng.normal(), 0.1 * rng.normal(), 0.1 * rng.normal());
+    const Vector3 goal =
+        palm(model, q) + Vector3(0.1 * rng.normal(), 0.1 * rng.normal(), 0.1 * rng.normal());
     Matrix delta(kNumDof, 30);
     projection.linearized_step(positions, goal, nullptr, &ws, delta);
 
@@ -232,8 +253,8 @@ TEST(GoalSetProjection, ValidatesOptionsAndMetric) {
   GoalSetOptions bad;
   bad.step_size = 0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
-  EXPECT_THROW(GoalSetProjection(model, TrajectoryMetric(10, SmoothnessOrder::acceleration,
-                                                         EndCondition::fixed)),
+  EXPECT_THROW(GoalSetProjection(
+                   model, TrajectoryMetric(10, SmoothnessOrder::acceleration, EndCondition::fixed)),
                std::invalid_argument);
 }
 

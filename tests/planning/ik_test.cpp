@@ -114,8 +114,8 @@ TEST(Ik, RefusesGoalsOutOfReachAndNonFiniteInput) {
   nan_goal.x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(solve_ik(model, reach.start, nan_goal, limits), InputError);
   // Just inside the reach is valid input (IK may still fail to put the palm there).
-  EXPECT_NO_THROW(check_goal_reachable(model, reach.start,
-                                       torso + Vector3(0, 0, -(reach_length - 0.01))));
+  EXPECT_NO_THROW(
+      check_goal_reachable(model, reach.start, torso + Vector3(0, 0, -(reach_length - 0.01))));
 }
 
 TEST(Ik, StraightLineSeed) {
@@ -126,8 +126,8 @@ TEST(Ik, StraightLineSeed) {
   EXPECT_EQ(t.positions.col(0), a);
   EXPECT_EQ(t.positions.col(99), b);
   // Constant increments: second differences vanish.
-  const Matrix second = t.positions.rightCols(98) - 2 * t.positions.middleCols(1, 98) +
-                        t.positions.leftCols(98);
+  const Matrix second =
+      t.positions.rightCols(98) - 2 * t.positions.middleCols(1, 98) + t.positions.leftCols(98);
   EXPECT_LT(second.cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_THROW(straight_line(a, b, 100, 0.0), InputError);
   EXPECT_THROW(straight_line(a, b, 1, 1.0), InputError);

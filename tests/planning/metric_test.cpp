@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "reachcast/core/random.hpp"
 
@@ -51,9 +51,9 @@ TEST(Metric, BandCholeskyMatchesDense) {
 // Σ is the waypoint block of the inverse of the free-end precision (original §4.1), and the
 // stored metric Σ⁻¹ is the Schur complement of the free-offset block.
 TEST(Metric, CovarianceIsWaypointBlockOfFreeEndInverse) {
-  for (const TrajectoryMetric& m : {TrajectoryMetric::stomp(100), TrajectoryMetric::ioc(60),
-                                    TrajectoryMetric(50, SmoothnessOrder::acceleration,
-                                                     EndCondition::fixed)}) {
+  for (const TrajectoryMetric& m :
+       {TrajectoryMetric::stomp(100), TrajectoryMetric::ioc(60),
+        TrajectoryMetric(50, SmoothnessOrder::acceleration, EndCondition::fixed)}) {
     const int n1 = m.num_free(), n = n1 + m.free_offset(), N = m.num_waypoints();
     const Matrix r_free = finite_difference_precision(n, m.order()).dense();
     const Matrix r_inv = r_free.inverse();
@@ -75,17 +75,17 @@ TEST(Metric, CovarianceIsWaypointBlockOfFreeEndInverse) {
               1e-6);
     if (m.free_offset() > 0) {
       const int o = m.free_offset();
-      const Matrix schur =
-          r_free.topLeftCorner(n1, n1) - r_free.topRightCorner(n1, o) *
-                                             r_free.bottomRightCorner(o, o).inverse() *
-                                             r_free.bottomLeftCorner(o, n1);
+      const Matrix schur = r_free.topLeftCorner(n1, n1) -
+                           r_free.topRightCorner(n1, o) * r_free.bottomRightCorner(o, o).inverse() *
+                               r_free.bottomLeftCorner(o, n1);
       EXPECT_LT((schur - p).cwiseAbs().maxCoeff(), 1e-9);
     }
     // The goal-set column is Σ e_N.
     EXPECT_LT((m.last_column() - sigma.col(N - 1)).cwiseAbs().maxCoeff(), 1e-12 * scale);
     // The joint-limit metric is the fixed-end block without the offset.
-    EXPECT_LT((m.fixed_end_precision().dense() - r_free.topLeftCorner(n1, n1)).cwiseAbs().maxCoeff(),
-              kTol);
+    EXPECT_LT(
+        (m.fixed_end_precision().dense() - r_free.topLeftCorner(n1, n1)).cwiseAbs().maxCoeff(),
+        kTol);
   }
 }
 
@@ -120,18 +120,18 @@ TEST(Metric, SampledNoiseHasCovarianceSigma) {
   }
   const Matrix empirical = sum / kSamples;
   for (const auto& [i, j] : {std::pair{10, 10}, {20, 39}, {39, 39}, {5, 30}, {1, 1}}) {
-    const double se =
-        std::sqrt((sigma(i, i) * sigma(j, j) + sigma(i, j) * sigma(i, j)) / kSamples);
+    const double se = std::sqrt((sigma(i, i) * sigma(j, j) + sigma(i, j) * sigma(i, j)) / kSamples);
     EXPECT_NEAR(empirical(i, j), sigma(i, j), 5 * se) << "(" << i << ", " << j << ")";
   }
-  // The second row is the same draw structure scaled by its sigma.
+  // Each row is scaled by its sigma: the same stream with other sigmas gives scaled rows.
   RandomStream a(5), b(5);
-  Matrix one(1, N), two(2, N);
-  m.sample(a, Vector::Ones(1), one);
+  Matrix unit(2, N), scaled(2, N);
+  m.sample(a, Vector::Ones(2), unit);
   Vector scales(2);
   scales << 2.0, 3.0;
-  m.sample(b, scales, two);
-  EXPECT_LT((two.row(0) - 2.0 * one.row(0)).cwiseAbs().maxCoeff(), 1e-12);
+  m.sample(b, scales, scaled);
+  EXPECT_LT((scaled.row(0) - 2.0 * unit.row(0)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((scaled.row(1) - 3.0 * unit.row(1)).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(Metric, SmoothingMatrixColumnsPeakAtOneOverN) {

@@ -6,11 +6,12 @@
 ///   Δξ = −R⁻¹Cᵀ (C R⁻¹ Cᵀ + λI)⁻¹ (x(q_N) − x₀)
 /// only needs the last column of R⁻¹ = Σ. The metric is the same for every DoF, so with
 /// c = Σ·e_N and s = c_N:  C R⁻¹ Cᵀ = s J Jᵀ, and DoF d moves by Δξ_d = c · (−J_dᵀ y) with
-/// y = (s J Jᵀ + λI)⁻¹ e. Held DoFs and DoFs at a joint limit that the step would push outward get
-/// zero Jacobian columns. The paper takes steps η = 0.01 (up to 200 of them, as the original);
-/// the default here is damped Gauss–Newton: η = 1 with backtracking on ‖e‖, which lands in a few
-/// steps. The first waypoint never moves (c_0 = 0). Joint limits, if given, are re-projected
-/// before every step, so the returned trajectory is within limits and on the goal together.
+/// y = (s J Jᵀ + λI)⁻¹ e. Held DoFs, and DoFs whose last waypoint is at a joint limit that the
+/// step would push outward, get zero Jacobian columns. The paper takes steps η = 0.01 (up to 200 of
+/// them, as the original); the default here is damped Gauss–Newton: η = 1 with backtracking on ‖e‖,
+/// which lands in a few steps. The first waypoint never moves (c_0 = 0). Joint limits, if given,
+/// are re-projected before every step, so the returned trajectory is within limits and on the goal
+/// together.
 
 #include <string>
 
@@ -76,6 +77,8 @@ class GoalSetProjection {
     KinematicsData fk;
     Eigen::Matrix<double, 3, kNumDof> jacobian;
     JointLimitProjection::Workspace limits;
+    /// Per DoF: the last waypoint at the lower / upper bound.
+    std::array<bool, kNumDof> at_lower{}, at_upper{};
   };
   Workspace make_workspace() const;
 
@@ -100,9 +103,11 @@ class GoalSetProjection {
                          Eigen::Ref<Matrix> delta) const;
 
  private:
-  // Fills v with the per-DoF coefficient of the step (Δξ_d = column_ · v_d) for the last
-  // waypoint q; returns the goal error vector in e.
-  void direction(const Configuration& q,
+  // Fills v with the per-DoF coefficient of the step (Δξ_d = column_ · v_d) for the trajectory's
+  // last waypoint; returns the goal error vector in e. A DoF whose last waypoint sits at a bound
+  // the step would push it through gets a zero column. (Zeroing DoFs with *any* waypoint at such
+  // a bound was tried: with strongly perturbed trajectories it blocks nearly every DoF.)
+  void direction(const Eigen::Ref<const Matrix>& positions,
                  const Vector3& goal,
                  const JointLimits* limits,
                  Workspace* ws,

@@ -3,8 +3,8 @@
 ///   min (ξ' − ξ)ᵀ A (ξ' − ξ)  s.t.  lower ≤ ξ' ≤ upper,
 /// over the waypoints after the first (which stays fixed), A a positive definite band matrix
 /// (the fixed-end acceleration or jerk metric, reference §4.2 step 2). The original solved this
-/// with a dense dual QP (eiquadprog); here a primal active-set method on band systems solves it
-/// exactly in a few band factorisations, and a trajectory already within limits is returned as
+/// with a dense dual QP (eiquadprog); here an active-set method on band systems solves it exactly
+/// in a few band factorisations, and a trajectory already within limits is returned as
 /// it is without any solve.
 
 #include <string>
@@ -18,9 +18,9 @@ namespace reachcast {
 
 /// Outcome of one box-constrained QP.
 enum class BoxQpStatus {
-  optimal,          ///< KKT conditions hold (also when the target was feasible: x = target)
-  infeasible,       ///< some lower bound above its upper bound, or a NaN bound
-  iteration_limit,  ///< stopped with a feasible, not optimal, iterate
+  optimal,                ///< KKT conditions hold (also when the target was feasible: x = target)
+  infeasible,             ///< some lower bound above its upper bound, or a NaN bound
+  iteration_limit,        ///< stopped with a feasible, not optimal, iterate
   not_positive_definite,  ///< the metric is not positive definite
 };
 std::string to_string(BoxQpStatus status);
@@ -39,12 +39,14 @@ struct BoxQpWorkspace {
 /// Result of solve_box_qp.
 struct BoxQpResult {
   BoxQpStatus status = BoxQpStatus::optimal;
-  int iterations = 0;   ///< band factorisations
-  int num_active = 0;   ///< variables at a bound at the solution
+  int iterations = 0;  ///< band factorisations
+  int num_active = 0;  ///< variables at a bound at the solution
 };
 
 /// min ½ (x − target)ᵀ A (x − target) s.t. lower ≤ x ≤ upper, A symmetric positive definite band.
-/// Primal active set from the clamped target; every iterate is feasible.
+/// Dual-style active set from the unconstrained minimiser (hold the most violated variable, release
+/// wrong-sign multipliers; about one band factorisation per held variable), with a primal
+/// active-set fallback (feasible iterates, finite termination) after 2n + 10 factorisations.
 /// @param max_iterations cap on factorisations (0 = 10·n + 20).
 BoxQpResult solve_box_qp(const BandMatrix& a,
                          const Eigen::Ref<const Vector>& target,

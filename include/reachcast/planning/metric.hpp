@@ -13,8 +13,8 @@
 /// after the last waypoint, so the end is not pinned by the padding; waypoint 0 (the start) is
 /// held exactly. The noise covariance Σ is R_free⁻¹ restricted to the waypoints. Instead of a
 /// dense Cholesky factor of Σ the metric stores the banded "UL" factor R_free = U Uᵀ (U upper):
-/// the leading block U₁₁ of U gives Σ = (U₁₁U₁₁ᵀ)⁻¹ exactly, so L = U₁₁⁻ᵀ is the Cholesky factor of Σ
-/// and ε = L z, Σ·v and the metric Σ⁻¹ = U₁₁U₁₁ᵀ all cost O(N·bandwidth) per DoF.
+/// the leading block U₁₁ of U gives Σ = (U₁₁U₁₁ᵀ)⁻¹ exactly, so L = U₁₁⁻ᵀ is the Cholesky factor of
+/// Σ and ε = L z, Σ·v and the metric Σ⁻¹ = U₁₁U₁₁ᵀ all cost O(N·bandwidth) per DoF.
 
 #include <string>
 
@@ -82,11 +82,13 @@ class TrajectoryMetric {
   /// free offset): the joint-limit projection's metric.
   const BandMatrix& fixed_end_precision() const { return fixed_end_; }
 
-  /// Correlated noise ε = σ_d · L z, z ~ N(0, I) drawn from `rng` DoF by DoF, waypoint by waypoint.
+  /// Correlated noise ε = σ_d · L z, z ~ N(0, I) drawn from `rng` waypoint by waypoint (all rows of
+  /// a waypoint, then the next waypoint).
   /// Held waypoints get exactly 0. Allocates nothing.
   /// @param sigma per-row scale (rows of `noise`).
   /// @param noise rows × N, overwritten.
-  void sample(RandomStream& rng, const Eigen::Ref<const Vector>& sigma,
+  void sample(RandomStream& rng,
+              const Eigen::Ref<const Vector>& sigma,
               Eigen::Ref<Matrix> noise) const;
   /// Rows of `update` (rows × N) ← M·row: STOMP's smoothing of a noisy update. Allocates nothing.
   void smooth(Eigen::Ref<Matrix> update) const;
@@ -94,9 +96,10 @@ class TrajectoryMetric {
   void apply_covariance(Eigen::Ref<Matrix> values) const;
 
  private:
-  // Solves U₁₁ w = v (back substitution) and U₁₁ᵀ x = w (forward substitution) on one row.
-  void solve_upper(double* v, Index stride) const;
-  void solve_upper_transposed(double* v, Index stride) const;
+  // On all rows at once (column by column, so the inner loops run over contiguous rows):
+  // columns 1 … num_free() of `v` ← U₁₁⁻¹ (rows of v) and ← U₁₁⁻ᵀ (rows of v).
+  void solve_upper(Eigen::Ref<Matrix> v) const;
+  void solve_upper_transposed(Eigen::Ref<Matrix> v) const;
 
   int num_waypoints_;
   SmoothnessOrder order_;
@@ -104,7 +107,8 @@ class TrajectoryMetric {
   int free_offset_;
   int num_free_;
   int bandwidth_;
-  Matrix upper_;  // upper_(k, i) = U(i, i + k), leading num_free_ columns of U₁₁
+  Matrix upper_;             // upper_(k, i) = U(i, i + k), leading num_free_ columns of U₁₁
+  Vector inverse_diagonal_;  // 1 / U(i, i)
   BandMatrix precision_;
   BandMatrix fixed_end_;
   Vector last_column_;

@@ -36,11 +36,11 @@ namespace reachcast {
 
 /// Options of GoalSetStomp. Defaults are the original's (reference §2).
 struct StompOptions {
-  int num_waypoints = 100;       ///< N
-  int max_iterations = 200;      ///< the original ran exactly 200
-  int num_rollouts = 20;         ///< rollouts per iteration, reused ones included
-  int num_reused_rollouts = 5;   ///< best rollouts carried to the next iteration
-  double sensitivity = 10.0;     ///< h of the per-time-step weighting
+  int num_waypoints = 100;      ///< N
+  int max_iterations = 200;     ///< the original ran exactly 200
+  int num_rollouts = 20;        ///< rollouts per iteration, reused ones included
+  int num_reused_rollouts = 5;  ///< best rollouts carried to the next iteration
+  double sensitivity = 10.0;    ///< h of the per-time-step weighting
   /// Noise σ_d = noise_stddev · range_d / 6 (range from the joint limits; 2π if unbounded).
   double noise_stddev = 0.0015;
   /// Free variables after the end: round(N / free_end_ratio) (37 for N = 100).
@@ -58,9 +58,17 @@ struct StompOptions {
   double goal_tolerance = 0.01;
   /// DoFs that get noise (all 23 as in the paper; arm_dofs() holds pelvis, offsets and lengths).
   DofMask planned = all_dofs();
+  /// Refuse a start the cost reports colliding (TrajectoryCost::in_collision). Off by default:
+  /// recorded starts often touch the table (4 of the first 8 training starts penetrate it by
+  /// 1–28 mm with the arm spheres), and STOMP still plans from them.
+  bool check_start_collision = false;
   GoalSetOptions goal_set_options;
   JointLimitProjectionOptions limit_options;
+  /// IK of the seed. If it does not reach the goal with its DoFs (the pelvis held, as DESIGN.md
+  /// says), it is retried with the pelvis translations free as well: people lean toward far
+  /// targets (5 of the 73 T-RO training goals need it).
   IkOptions ik;
+  bool ik_pelvis_fallback = true;
   int num_threads = 0;     ///< 0 = all hardware threads
   std::uint64_t seed = 0;  ///< echoed in the result
 
@@ -80,13 +88,18 @@ struct StompProblem {
   /// kNumDof × H configurations executed before the start (re-planning buffer of 7), carried for
   /// the caller's cost (FeatureContext::history); STOMP itself does not read it.
   Matrix history;
+  /// Per-plan overrides of StompOptions::seed and max_iterations (re-planning derives one seed
+  /// per plan and may run fewer iterations on warm-started plans).
+  std::optional<std::uint64_t> seed;
+  std::optional<int> max_iterations;
 };
 
 enum class StompStatus {
   converged,           ///< cost stopped improving
   iteration_limit,     ///< max_iterations ran
   goal_not_reached,    ///< the best trajectory's palm misses the goal by more than goal_tolerance
-  start_in_collision,  ///< the cost reports the start colliding; nothing planned
+  start_in_collision,  ///< the cost reports the start colliding (check_start_collision); nothing
+                       ///< planned
   invalid_start,       ///< the start is outside the joint limits; nothing planned
 };
 std::string to_string(StompStatus status);
@@ -97,7 +110,8 @@ struct StompResult {
   Trajectory trajectory;  ///< best trajectory found (the seed if nothing was planned)
   /// Cost of ξ after each update; entry 0 is the projected seed.
   std::vector<double> cost_history;
-  /// Best cost so far after each update (never increases); entry 0 is the seed.
+  /// Best cost so far after each update (never increases) among trajectories that satisfy the
+  /// projections; +∞ until there is one. Entry 0 is the seed.
   std::vector<double> best_cost_history;
   double cost = 0.0;        ///< cost of `trajectory`
   double goal_error = 0.0;  ///< palm error of `trajectory` (m)
@@ -119,6 +133,7 @@ class GoalSetStomp {
   GoalSetStomp(const HumanModel& model, StompOptions options = {});
 
   const StompOptions& options() const { return options_; }
+  const HumanModel& model() const { return *model_; }
   const TrajectoryMetric& metric() const { return metric_; }
 
   /// Plans one reach.

@@ -1,0 +1,49 @@
+#pragma once
+/// The planner's cost from the feature terms: c(ξ) = w·Φ(ξ) (effective weights, normalisation
+/// included) with the obstacle weight set by hand (the original's 1000, reference §2), plus an
+/// optional squared-acceleration control cost for weight sets without smoothness terms.
+
+#include <memory>
+
+#include "reachcast/features/feature_set.hpp"
+#include "reachcast/planning/cost.hpp"
+
+namespace reachcast {
+
+struct FeatureCostOptions {
+  /// Effective weight of `obstacle/penetration` if the set has it; NaN keeps the given weight.
+  double obstacle_weight = 1000.0;
+  /// Weight of Σ_d (ξ_{i+1} − 2ξ_i + ξ_{i−1})² (raw second differences) on every interior
+  /// waypoint; the original's baselines use 0.01 (STOMP's acceleration control cost).
+  double control_weight = 0.0;
+};
+
+/// TrajectoryCost over a FeatureSet. Holds references to the set and the context's pointees
+/// (model, scene): they must outlive the cost.
+class FeatureCost : public TrajectoryCost {
+ public:
+  /// @param weights features.size() effective weights.
+  /// @throws std::invalid_argument for a wrong weight count or a context without model.
+  FeatureCost(const FeatureSet& features,
+              FeatureContext context,
+              Vector weights,
+              FeatureCostOptions options = {});
+
+  const FeatureContext& context() const { return context_; }
+  const Vector& weights() const { return weights_; }
+
+  std::unique_ptr<CostWorkspace> make_workspace(int num_waypoints) const override;
+  double evaluate(const Trajectory& trajectory,
+                  CostWorkspace* workspace,
+                  Eigen::Ref<Vector> per_waypoint) const override;
+  /// Arm spheres penetrating an obstacle or the partner at q (needs the obstacle group).
+  bool in_collision(const Configuration& q, CostWorkspace* workspace) const override;
+
+ private:
+  const FeatureSet* features_;
+  FeatureContext context_;
+  Vector weights_;
+  FeatureCostOptions options_;
+};
+
+}  // namespace reachcast

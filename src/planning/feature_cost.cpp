@@ -1,0 +1,76 @@
+#include "reachcast/planning/feature_cost.hpp"
+
+#include <cmath>
+
+#include "reachcast/core/error.hpp"
+
+namespace reachcast {
+namespace {
+
+struct FeatureCostWorkspace : CostWorkspace {
+  FeatureWorkspace features;
+  Vector phi;
+  Trajectory probe;  // the start held for in_collision
+};
+
+}  // namespace
+
+FeatureCost::FeatureCost(const FeatureSet& features,
+                         FeatureContext context,
+                         Vector weights,
+                         FeatureCostOptions options)
+    : features_(&features),
+      context_(std::move(context)),
+      weights_(std::move(weights)),
+      options_(options) {
+  check_argument(context_.model != nullptr, "FeatureCost: FeatureContext::model is not set");
+  check_argument(weights_.size() == features.size(), "FeatureCost: ", weights_.size(),
+                 " weights for ", features.size(), " features");
+  check_argument(std::isfinite(options_.control_weight) && options_.control_weight >= 0,
+                 "FeatureCostOptions::control_weight = ", options_.control_weight,
+                 ". Violated constraint: control_weight >= 0");
+  if (features.options().obstacle && !std::isnan(options_.obstacle_weight)) {
+    weights_[features.index("obstacle/penetration")] = options_.obstacle_weight;
+  }
+}
+
+std::unique_ptr<CostWorkspace> FeatureCost::make_workspace(int num_waypoints) const {
+  auto ws = std::make_unique<FeatureCostWorkspace>();
+  ws->features = features_->make_workspace(num_waypoints);
+  ws->phi.resize(features_->size());
+  ws->probe.positions.resize(kNumDof, 2);
+  return ws;
+}
+
+double FeatureCost::evaluate(const Trajectory& trajectory,
+                             CostWorkspace* workspace,
+                             Eigen::Ref<Vector> per_waypoint) const {
+  auto* ws = static_cast<FeatureCostWorkspace*>(workspace);
+  double total = features_->evaluate_weighted(trajectory, context_, weights_, &ws->features,
+                                              per_waypoint, ws->phi);
+  if (options_.control_weight > 0) {
+    const Matrix& x = trajectory.positions;
+    for (Index i = 1; i + 1 < x.cols(); ++i) {
+      const double c =
+          options_.control_weight * (x.col(i + 1) - 2 * x.col(i) + x.col(i - 1)).squaredNorm();
+      per_waypoint[i] += c;
+      total += c;
+    }
+  }
+  return total;
+}
+
+bool FeatureCost::in_collision(const Configuration& q, CostWorkspace* workspace) const {
+  if (!features_->options().obstacle) return false;
+  auto* ws = static_cast<FeatureCostWorkspace*>(workspace);
+  // Two copies of q one (long) step apart: the first lies outside the contact window, so the
+  // obstacle holding the goal is checked too.
+  ws->probe.positions.col(0) = q;
+  ws->probe.positions.col(1) = q;
+  ws->probe.dt = 1e3;
+  Vector per_waypoint(2);
+  features_->evaluate_weighted(ws->probe, context_, weights_, &ws->features, per_waypoint, ws->phi);
+  return ws->features.in_collision;
+}
+
+}  // namespace reachcast

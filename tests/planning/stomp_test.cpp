@@ -1,0 +1,237 @@
+#include "reachcast/planning/stomp.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "planning/planning_data.hpp"
+#include "reachcast/core/error.hpp"
+#include "reachcast/planning/feature_cost.hpp"
+#include "reachcast/scene/scene.hpp"
+
+namespace reachcast {
+namespace {
+
+using testing::load_reach;
+using testing::training_limits;
+
+Vector3 palm(const HumanModel& model, const Configuration& q) {
+  KinematicsData fk;
+  forward_kinematics(model, q, &fk);
+  return fk.point(Point::palm);
+}
+
+JointLimits box_limits(double half_width) {
+  JointLimits limits;
+  limits.lower.setConstant(-half_width);
+  limits.upper.setConstant(half_width);
+  limits.bounded.fill(true);
+  return limits;
+}
+
+// A cost that says every configuration collides.
+class AlwaysColliding : public QuadraticCost {
+ public:
+  AlwaysColliding() : QuadraticCost(Matrix(), 0.0, 1.0) {}
+  bool in_collision(const Configuration&, CostWorkspace*) const override { return true; }
+};
+
+class StompRealReach : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // A reach whose goal IK attains with the pelvis held (see ik_test).
+    reach_ = load_reach(model_, testing::human_one_files().at(4));
+    problem_.start = reach_.start;
+    problem_.goal = reach_.goal;
+    problem_.duration = reach_.duration;
+    problem_.limits = &limits_;
+    options_.max_iterations = 15;
+    options_.seed = 42;
+    // Cheap cost: stay near the recorded motion (resampled to the waypoints), plus accelerations.
+    Matrix target(kNumDof, 100);
+    const Index frames = reach_.motion.cols();
+    for (int i = 0; i < 100; ++i) {
+      const double f = double(i) * double(frames - 1) / 99.0;
+      const Index f0 = std::min<Index>(Index(f), frames - 2);
+      const double s = f - double(f0);
+      target.col(i) = (1 - s) * reach_.motion.col(f0) + s * reach_.motion.col(f0 + 1);
+    }
+    cost_ = std::make_unique<QuadraticCost>(target, 1.0, 1.0);
+  }
+
+  HumanModel model_ = HumanModel::load_default();
+  const JointLimits& limits_ = training_limits(model_);
+  testing::Reach reach_;
+  StompProblem problem_;
+  StompOptions options_;
+  std::unique_ptr<QuadraticCost> cost_;
+};
+
+// Classic STOMP (both ends held) on Σ‖ξ_i − ξ*_i‖² with ξ* the straight line between the ends:
+// the optimum is recovered, from a bent warm start, to within STOMP's stochastic noise floor.
+// (On a pure squared-acceleration cost from a bent start STOMP makes almost no progress: the bend
+// is the metric's softest mode, so its cost signal is below the noise of 20 rollouts.)
+TEST(Stomp, FixedEndQuadraticCostRecoversTheKnownOptimum) {
+  const HumanModel model = HumanModel::load_default();
+  const JointLimits limits = box_limits(2.0);
+  StompOptions options;
+  options.goal_set = false;
+  options.num_waypoints = 40;
+  options.max_iterations = 100;
+  options.convergence_tolerance = 0;
+  options.seed = 3;
+  const GoalSetStomp stomp(model, options);
+
+  const Configuration a = Configuration::Constant(-0.3), b = Configuration::Constant(0.4);
+  const Trajectory line = straight_line(a, b, 40, 1.0);
+  Trajectory bent = line;
+  constexpr double kBend = 0.1;
+  for (int i = 1; i < 39; ++i) bent.positions.col(i).array() += kBend * std::sin(M_PI * i / 39.0);
+  StompProblem problem;
+  problem.start = a;
+  problem.goal = palm(model, b);
+  problem.duration = 1.0;
+  problem.limits = &limits;
+  problem.initial = &bent;
+  const QuadraticCost cost(line.positions, 1.0, 0.0);
+  const StompResult r = stomp.plan(problem, cost);
+  ASSERT_TRUE(r.usable()) << r.brief_report();
+  constexpr double kTol = 0.5 * kBend;
+  EXPECT_LT((r.trajectory.positions - line.positions).cwiseAbs().maxCoeff(), kTol)
+      << r.brief_report();
+  EXPECT_LT(r.cost, 0.25 * r.cost_history.front());
+  EXPECT_EQ(r.trajectory.positions.col(0), bent.positions.col(0));
+  EXPECT_EQ(r.trajectory.positions.col(39), bent.positions.col(39));  // the end is held
+}
+
+TEST_F(StompRealReach, ReachesTheGoalWithinLimitsAndBestCostNeverIncreases) {
+  const GoalSetStomp stomp(model_, options_);
+  const StompResult r = stomp.plan(problem_, *cost_);
+  ASSERT_TRUE(r.usable()) << r.brief_report();
+  EXPECT_EQ(r.seed, 42u);
+  EXPECT_LE(r.goal_error, 0.01);
+  EXPECT_LE((palm(model_, r.trajectory.positions.col(99)) - reach_.goal).norm(), 0.01);
+  EXPECT_EQ(r.trajectory.positions.col(0), reach_.start);
+  EXPECT_NEAR(r.trajectory.duration(), reach_.duration, 1e-12);
+  for (int i = 0; i < r.trajectory.num_waypoints(); ++i) {
+    EXPECT_TRUE(limits_.contains(r.trajectory.positions.col(i))) << "waypoint " << i;
+  }
+  ASSERT_EQ(int(r.best_cost_history.size()), r.iterations + 1);
+  for (size_t i = 1; i < r.best_cost_history.size(); ++i) {
+    EXPECT_LE(r.best_cost_history[i], r.best_cost_history[i - 1]);
+  }
+  auto ws = cost_->make_workspace(100);
+  Vector per(100);
+  EXPECT_DOUBLE_EQ(cost_->evaluate(r.trajectory, ws.get(), per), r.cost);
+  EXPECT_LT(r.cost, r.cost_history.front());  // improves on the seed
+}
+
+TEST_F(StompRealReach, BitIdenticalForAnyThreadCount) {
+  options_.max_iterations = 8;
+  options_.num_threads = 1;
+  const StompResult one = GoalSetStomp(model_, options_).plan(problem_, *cost_);
+  options_.num_threads = 2;
+  const StompResult two = GoalSetStomp(model_, options_).plan(problem_, *cost_);
+  options_.num_threads = 3;
+  const StompResult three = GoalSetStomp(model_, options_).plan(problem_, *cost_);
+  EXPECT_TRUE(one.trajectory.positions == two.trajectory.positions);
+  EXPECT_TRUE(one.trajectory.positions == three.trajectory.positions);
+  EXPECT_EQ(one.cost_history, two.cost_history);
+  EXPECT_EQ(one.cost_history, three.cost_history);
+  // A different seed explores differently.
+  options_.seed = 43;
+  const StompResult other = GoalSetStomp(model_, options_).plan(problem_, *cost_);
+  EXPECT_NE(one.cost_history, other.cost_history);
+}
+
+TEST_F(StompRealReach, WarmStartKeepsTheStartAndReplansFromTheGivenTrajectory) {
+  const GoalSetStomp stomp(model_, options_);
+  const StompResult first = stomp.plan(problem_, *cost_);
+  ASSERT_TRUE(first.usable());
+  Trajectory warm = first.trajectory;
+  problem_.initial = &warm;
+  problem_.history = Matrix::Zero(kNumDof, 7);
+  options_.max_iterations = 3;
+  const StompResult again = GoalSetStomp(model_, options_).plan(problem_, *cost_);
+  ASSERT_TRUE(again.usable()) << again.brief_report();
+  // Seeded with the previous plan, the seed cost is that plan's cost.
+  EXPECT_DOUBLE_EQ(again.cost_history.front(), first.cost);
+  EXPECT_LE(again.cost, first.cost);
+}
+
+TEST_F(StompRealReach, ShortRunWithRealFeatures) {
+  const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
+  const auto partner_files = testing::csv_files(testing::tro_training() / "human_two");
+  const Matrix partner = testing::load_reach(model_, partner_files.at(4)).motion;
+  FeatureContext context;
+  context.model = &model_;
+  context.scene = &scene;
+  context.has_partner = true;
+  context.partner = partner.col(0);
+  context.goal_obstacle = scene.nearest_obstacle(reach_.goal);
+  const FeatureSet features;
+  const FeatureCost cost(features, context, Vector::Ones(features.size()));
+  options_.max_iterations = 10;
+  const StompResult r = GoalSetStomp(model_, options_).plan(problem_, cost);
+  ASSERT_TRUE(r.usable()) << r.brief_report();
+  EXPECT_LE(r.goal_error, 0.01);
+  for (int i = 0; i < r.trajectory.num_waypoints(); ++i) {
+    EXPECT_TRUE(limits_.contains(r.trajectory.positions.col(i))) << "waypoint " << i;
+  }
+  for (size_t i = 1; i < r.best_cost_history.size(); ++i) {
+    EXPECT_LE(r.best_cost_history[i], r.best_cost_history[i - 1]);
+  }
+}
+
+TEST_F(StompRealReach, StatusesForInvalidStartAndCollidingStart) {
+  const GoalSetStomp stomp(model_, options_);
+  StompProblem outside = problem_;
+  int dof = dof::kElbowX;
+  outside.start[dof] = limits_.upper[dof] + 0.1;
+  const StompResult r = stomp.plan(outside, *cost_);
+  EXPECT_EQ(r.status, StompStatus::invalid_start);
+  EXPECT_FALSE(r.usable());
+  EXPECT_EQ(r.trajectory.num_waypoints(), 100);
+
+  options_.check_start_collision = true;
+  const StompResult c = GoalSetStomp(model_, options_).plan(problem_, AlwaysColliding());
+  EXPECT_EQ(c.status, StompStatus::start_in_collision);
+  EXPECT_NE(c.brief_report().find("start_in_collision"), std::string::npos);
+}
+
+TEST_F(StompRealReach, InvalidInputThrows) {
+  const GoalSetStomp stomp(model_, options_);
+  StompProblem p = problem_;
+  p.duration = 0;
+  EXPECT_THROW(stomp.plan(p, *cost_), InputError);
+  p = problem_;
+  p.start[4] = std::nan("");
+  EXPECT_THROW(stomp.plan(p, *cost_), InputError);
+  p = problem_;
+  p.goal += Vector3(3, 0, 0);  // far out of reach
+  EXPECT_THROW(stomp.plan(p, *cost_), InputError);
+  p = problem_;
+  p.limits = nullptr;
+  EXPECT_THROW(stomp.plan(p, *cost_), InputError);
+  p = problem_;
+  Trajectory short_warm = straight_line(problem_.start, problem_.start, 50, 1.0);
+  p.initial = &short_warm;
+  EXPECT_THROW(stomp.plan(p, *cost_), InputError);
+}
+
+TEST(StompOptions, ValidateNamesFieldAndConstraint) {
+  StompOptions options;
+  options.num_rollouts = 0;
+  try {
+    options.validate();
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "StompOptions::num_rollouts = 0. Violated constraint: num_rollouts > 0");
+  }
+  options = StompOptions{};
+  options.num_reused_rollouts = 20;
+  EXPECT_THROW(options.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace reachcast
