@@ -1,6 +1,8 @@
 #include "reachcast/pipeline.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 
 #include "reachcast/core/error.hpp"
 
@@ -67,9 +69,20 @@ std::string default_limits_path() {
       .string();
 }
 
+JointLimits limits_including(const JointLimits& limits, const Configuration& q, double margin) {
+  JointLimits out = limits;
+  for (int d = 0; d < kNumDof; ++d) {
+    if (!out.bounded[d]) continue;
+    out.lower[d] = std::min(out.lower[d], q[d] - margin);
+    out.upper[d] = std::max(out.upper[d], q[d] + margin);
+  }
+  return out;
+}
+
 ReplanResult predict_reach(const GoalSetStomp& stomp, const RecordedReach& reach,
-                           const CostSpec& cost, const JointLimits& limits, const Scene* scene,
-                           const ReplanOptions& options, std::uint64_t seed) {
+                           const CostSpec& cost, const JointLimits& training_limits,
+                           const Scene* scene, const ReplanOptions& options, std::uint64_t seed) {
+  const JointLimits limits = limits_including(training_limits, reach.start, 0.01);
   ReplanProblem problem;
   problem.start = reach.start;
   problem.history = reach.history;

@@ -57,8 +57,13 @@ bool limits_from_weights(const FeatureWeights& weights, JointLimits* limits);
 /// The limits file shipped for the T-RO model (models/tro2016_limits.json).
 std::string default_limits_path();
 
+/// `limits` widened where needed so that q lies `margin` inside them.
+JointLimits limits_including(const JointLimits& limits, const Configuration& q, double margin);
+
 /// One prediction of a recorded reach: a single plan with the partner at its first configuration,
-/// or iterative re-planning with the partner following its recording.
+/// or iterative re-planning with the partner following its recording. The training limits are
+/// widened to contain the start (limits_including, 1 cm / 0.01 rad): a recorded start is feasible
+/// even when the training data never went there, and refusing it would leave nothing to score.
 ReplanResult predict_reach(const GoalSetStomp& stomp,
                            const RecordedReach& reach,
                            const CostSpec& cost,

@@ -9,7 +9,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "reachcast/io/recording.hpp"
 #include "reachcast/model/kinematics.hpp"
+#include "reachcast/pipeline.hpp"
+#include "reachcast/scene/scene.hpp"
 #include "support/data.hpp"
 
 namespace reachcast {
@@ -63,7 +66,7 @@ void expect_one_line_error(const CliRun& r, const std::string& mentions) {
 }
 
 TEST(Cli, HelpForEverySubcommand) {
-  for (const char* sub : {"", "inspect", "joints", "limits", "features", "demo"}) {
+  for (const char* sub : {"", "inspect", "joints", "limits", "features", "demo", "predict", "learn"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_THAT(r.out, HasSubstr("Usage")) << sub;
@@ -129,6 +132,77 @@ TEST(Cli, DemoRunsOnEmbeddedData) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("smoothness/config_jerk"));
   EXPECT_THAT(r.out, HasSubstr("11 recorded reaches"));
+}
+
+// Issue "Goal Set STOMP": a prediction ends within 1 cm of the recorded final palm, respects the
+// limits at every waypoint, does not go deeper into the table than the recorded start does, and
+// is bit-identical at 1 and 2 threads.
+TEST(Cli, PredictEndsAtGoalWithinLimitsAboveTableAndThreadIndependent) {
+  const auto root = testing::tro_training();
+  const std::string name = "[0593-0731]";
+  const auto active = root / "human_one" / (name + "_human1_.csv");
+  const auto partner = root / "human_two" / (name + "_human2_.csv");
+  const auto scene_path = testing::shared_data() / "tro2016" / "scene.json";
+  const fs::path dir = fs::temp_directory_path() / ("reachcast_predict_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string common = "predict --recording " + quote(active) + " --partner " +
+                             quote(partner) + " --scene " + quote(scene_path) +
+                             " --preset conservative --seed 3";
+  const CliRun one = run(common + " --threads 1 -o " + quote(dir / "one.csv"));
+  const CliRun two = run(common + " --threads 2 -o " + quote(dir / "two.csv"));
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_THAT(one.out, HasSubstr("goal error"));
+  const Recording a = read_configuration_csv((dir / "one.csv").string());
+  const Recording b = read_configuration_csv((dir / "two.csv").string());
+  EXPECT_EQ(a.positions, b.positions);
+
+  const HumanModel model = HumanModel::load_default();
+  const Recording recorded = read_configuration_csv(active.string());
+  const JointLimits limits = JointLimits::load(default_limits_path());
+  const Recording wrapped = wrap_into_limits(recorded, limits);
+  EXPECT_NEAR(a.duration(), recorded.duration(), 0.006);
+  KinematicsData fk;
+  forward_kinematics(model, wrapped.positions.col(wrapped.num_frames() - 1), &fk);
+  const Vector3 goal = fk.point(Point::palm);
+  forward_kinematics(model, a.positions.col(a.num_frames() - 1), &fk);
+  EXPECT_LT((fk.point(Point::palm) - goal).norm(), 0.01);
+
+  const JointLimits widened = limits_including(limits, wrapped.positions.col(0), 0.01);
+  const Scene scene = Scene::load(scene_path.string());
+  int table = -1;
+  for (size_t i = 0; i < scene.obstacles().size(); ++i) {
+    if (scene.obstacles()[i].name == "table_top") table = int(i);
+  }
+  ASSERT_GE(table, 0);
+  const ArmSphereLayout layout = arm_sphere_layout(model);
+  std::vector<Sphere> spheres(layout.total());
+  auto depth = [&](const Configuration& q) {
+    forward_kinematics(model, q, &fk);
+    arm_spheres(model, layout, fk, spheres.data());
+    double worst = 0;
+    for (const Sphere& s : spheres) {
+      worst = std::max(worst, s.radius - scene.obstacles()[table].signed_distance(s.centre));
+    }
+    return worst;
+  };
+  const double start_depth = depth(a.positions.col(0));
+  for (Index f = 0; f < a.num_frames(); ++f) {
+    EXPECT_TRUE(widened.contains(a.positions.col(f), 1e-6)) << "frame " << f;
+    EXPECT_LE(depth(a.positions.col(f)), std::max(start_depth, 0.0) + 0.002) << "frame " << f;
+  }
+}
+
+TEST(Cli, PredictRefusesBadInputAndNeedsACost) {
+  const auto active = testing::tro_training() / "human_one" / "[0593-0731]_human1_.csv";
+  expect_one_line_error(run("predict --recording " + quote(active) + " -o /tmp/x.csv"),
+                        "--preset");
+  expect_one_line_error(
+      run("predict --recording " + quote(active) + " --preset bold -o /tmp/x.csv"), "bold");
+  const auto nan = write_temp("w.json", R"({"weights": {"smoothness/config_jerk": "x"}})");
+  expect_one_line_error(run("predict --recording " + quote(active) + " --weights " + quote(nan) +
+                            " -o /tmp/x.csv"),
+                        "w.json");
 }
 
 }  // namespace
