@@ -266,7 +266,17 @@ IocResult learn_weights(const FeatureData& data, const IocOptions& options) {
       const int k = candidates[i];
       norm.scale[k] = range.scale[Index(i)];
       norm.offset[k] = range.offset[Index(i)];
-      if (norm.scale[k] > 0) {
+      // A feature every sample shares with its demonstration (e.g. pelvis distances when the
+      // sampler holds the pelvis) has zero gradient: its weight would stay at the start value and
+      // still act in the planner, so it is treated like a zero-range feature (weight 0).
+      double within = 0;
+      for (int d = 0; d < data.num_demonstrations(); ++d) {
+        if (data.num_samples(d) == 0) continue;
+        within = std::max(within, (data.samples(d).row(k).array() - data.demonstration(d)[k])
+                                      .abs()
+                                      .maxCoeff());
+      }
+      if (norm.scale[k] > 0 && within * norm.scale[k] > 1e-9) {
         learned.push_back(k);
         result.learned.push_back(data.names[k]);
       } else {

@@ -197,3 +197,27 @@ TEST(IocTest, FixedFeaturesAreNotLearnedAndWeightsFileRoundTrips) {
 
 }  // namespace
 }  // namespace reachcast
+
+namespace reachcast {
+namespace {
+
+// A feature that varies between demonstrations but never between a demonstration and its samples
+// carries no information about the cost: it must get weight 0, not keep its start value.
+TEST(IocTest, FeatureConstantWithinEveryDemonstrationGetsNoWeight) {
+  Vector w_star(3);
+  w_star << 1.0, 2.0, 0.0;
+  FeatureData data = synthetic_optimum(w_star, 12, 20, 21);
+  for (int d = 0; d < data.num_demonstrations(); ++d) {
+    const double value = 1.0 + d;  // differs between demonstrations: nonzero range
+    data.phi.block(2, data.offsets[d], 1, data.num_samples(d) + 1).setConstant(value);
+  }
+  const IocResult r = learn_weights(data, IocOptions{});
+  ASSERT_TRUE(r.usable()) << r.brief_report();
+  EXPECT_EQ(r.weights[2], 0.0);
+  EXPECT_GT(r.weights[0], 0.0);
+  EXPECT_NE(std::find(r.normalization.zero_range.begin(), r.normalization.zero_range.end(), "c"),
+            r.normalization.zero_range.end());
+}
+
+}  // namespace
+}  // namespace reachcast
