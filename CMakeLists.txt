@@ -75,6 +75,7 @@ add_library(reachcast
   src/learning/learn.cpp
   src/learning/objective.cpp
   src/learning/sampler.cpp
+  src/learning/recovery.cpp
   # baselines
   src/baselines/min_jerk.cpp
   src/baselines/presets.cpp
@@ -82,6 +83,12 @@ add_library(reachcast
   # baselines (gmm)
   src/baselines/gmm.cpp
   src/baselines/gmm_gmr.cpp
+  # experiments
+  src/experiments/experiment.cpp
+  src/experiments/methods.cpp
+  src/experiments/report.cpp
+  src/experiments/selection.cpp
+  src/experiments/svg.cpp
 )
 add_library(reachcast::reachcast ALIAS reachcast)
 target_compile_features(reachcast PUBLIC cxx_std_20)
@@ -103,7 +110,9 @@ add_executable(reachcast_cli
   apps/reachcast/cmd_recordings.cpp
   apps/reachcast/cmd_features.cpp
   apps/reachcast/cmd_predict.cpp
-  apps/reachcast/cmd_learn.cpp)
+  apps/reachcast/cmd_learn.cpp
+  apps/reachcast/cmd_recovery.cpp
+  apps/reachcast/cmd_experiment.cpp)
 set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
 target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
 target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)

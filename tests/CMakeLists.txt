@@ -49,6 +49,7 @@ reachcast_test(learning/ioc_test)
 reachcast_test(learning/cross_validation_test)
 reachcast_test(learning/sampler_test)
 reachcast_test(learning/learn_test)
+reachcast_test(learning/recovery_test)
 # apps
 reachcast_test(apps/cli_test)
 # baselines
@@ -57,3 +58,6 @@ reachcast_test(baselines/nearest_neighbour_test)
 # baselines (gmm)
 reachcast_test(baselines/gmm_test)
 reachcast_test(baselines/gmm_gmr_test)
+# experiments
+reachcast_test(experiments/selection_test)
+reachcast_test(experiments/experiment_test)

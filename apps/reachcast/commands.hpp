@@ -24,6 +24,8 @@ void add_features(CLI::App& app);
 void add_demo(CLI::App& app);
 void add_predict(CLI::App& app);
 void add_learn(CLI::App& app);
+void add_recovery(CLI::App& app);
+void add_experiment(CLI::App& app);
 
 /// The embedded data folder (data/ in the source tree), for defaults.
 std::string embedded_data_dir();

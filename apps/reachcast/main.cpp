@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   reachcast::cli::add_predict(app);
   reachcast::cli::add_demo(app);
   reachcast::cli::add_learn(app);
+  reachcast::cli::add_recovery(app);
+  reachcast::cli::add_experiment(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
