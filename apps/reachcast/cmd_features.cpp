@@ -1,10 +1,13 @@
-// features and demo: the named feature values of recorded reaches.
+// features: the named feature values of recorded reaches; demo: the main job.
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 
 #include "commands.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/evaluation/statistics.hpp"
+#include "reachcast/experiments/experiment.hpp"
 #include "reachcast/features/feature_set.hpp"
 #include "reachcast/io/csv.hpp"
 #include "reachcast/io/recording.hpp"
@@ -76,40 +79,84 @@ void add_features(CLI::App& app) {
 
 void add_demo(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "demo", "The main job on the recordings embedded in the repository (data/tro2016)");
-  auto data = std::make_shared<std::string>(embedded_data_dir() + "/tro2016");
-  cmd->add_option("--data", *data, "Folder with human_one/, human_two/ and scene.json")
+      "demo",
+      "The main job on the recordings embedded in the repository: learn, predict, evaluate");
+  struct Args {
+    std::string data = embedded_data_dir() + "/tro2016";
+    std::string output = "reachcast-demo";
+    int threads = 0;
+    int samples = 60;
+    std::uint64_t seed = 1;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("--data", args->data, "Folder with human_one/, human_two/ and scene.json")
       ->capture_default_str();
-  cmd->callback([data] {
+  cmd->add_option("-o,--output", args->output, "Output folder (overwritten)")
+      ->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  cmd->add_option("--samples", args->samples, "IOC samples per demonstration")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed")->capture_default_str();
+  cmd->callback([args] {
     namespace fs = std::filesystem;
-    const fs::path root(*data);
+    const fs::path root(args->data);
     const HumanModel model = HumanModel::load_default();
-    const Scene scene = Scene::load((root / "scene.json").string());
-    const auto pairs =
-        pair_folders((root / "human_one").string(), (root / "human_two").string());
-    std::cout << "reachcast demo: " << pairs.size() << " recorded reaches in " << root.string()
-              << "\n\n";
-    const FeatureSet set;
-    Matrix phis(set.size(), Index(pairs.size()));
-    std::cout << std::left << std::setw(24) << "motion" << std::right << std::setw(8) << "frames"
-              << std::setw(10) << "duration" << std::setw(9) << "repairs" << std::setw(13)
-              << "angle jumps" << std::setw(13) << "wrist jumps\n";
-    for (size_t p = 0; p < pairs.size(); ++p) {
-      const LoadedPair pair = load_pair(pairs[p]);
-      std::cout << std::left << std::setw(24) << pair.name << std::right << std::setw(8)
-                << pair.active.num_frames() << std::setw(9) << std::fixed << std::setprecision(2)
-                << pair.active.duration() << "s" << std::setw(9) << pair.active.report.repairs()
-                << std::setw(13) << pair.active.report.remaining_jumps.size() << std::setw(12)
-                << pair.active.report.wrist_jumps.size() << "\n";
-      phis.col(Index(p)) = recorded_features(model, set, pair.active, &pair.partner, &scene, 100);
+    // Every fourth embedded pair is a test motion, the others train: a small generalisation
+    // experiment (the full ones run with `reachcast experiment`, see docs/results.md).
+    ExperimentInput input;
+    input.protocol = "generalization";
+    input.scene_path = (root / "scene.json").string();
+    input.scene = Scene::load(input.scene_path);
+    const auto pairs = load_training_pairs(root.string(), model);
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      if (i % 4 == 3) {
+        TestMotion t;
+        t.name = pairs[i].name;
+        t.active = pairs[i].active;
+        t.partner = pairs[i].partner;
+        t.has_partner = true;
+        input.test.push_back(std::move(t));
+      } else {
+        input.train.push_back(pairs[i]);
+      }
     }
-    std::cout << "\nfeatures over these reaches (min, mean, max):\n";
-    for (int k = 0; k < set.size(); ++k) {
-      const auto row = phis.row(k);
-      std::cout << "  " << std::left << std::setw(34) << set.names()[k] << std::right
-                << std::defaultfloat << std::setprecision(6) << std::setw(14) << row.minCoeff()
-                << std::setw(14) << row.mean() << std::setw(14) << row.maxCoeff() << "\n";
+    input.train_source = input.test_source = root.string();
+    input.notes.push_back("demo: every fourth embedded pair is a test motion, the others train");
+    ExperimentOptions options;
+    options.runs = 1;
+    options.seed = args->seed;
+    options.threads = args->threads;
+    options.samples = args->samples;
+    options.max_iterations = 100;
+    options.replan_iterations = 30;
+    options.force = true;
+    options.progress = [](const std::string& line) { std::cerr << line << std::endl; };
+    std::cout << "reachcast demo: " << input.train.size() << " training and " << input.test.size()
+              << " test reaches from " << root.string() << "; learning, predicting with ioc and "
+              << "the baselines, scoring (progress on stderr)\n\n";
+    const ExperimentResult result = run_experiment(input, model, options, args->output);
+
+    // Mean DTW per condition (the report has the full tables).
+    std::map<std::string, std::vector<double>> task, joints;
+    std::vector<std::string> order;
+    for (const auto& row : result.rows) {
+      const std::string key = row.method + (row.replan ? " (re-planning)" : "");
+      if (!task.count(key)) order.push_back(key);
+      task[key].push_back(row.scores.dtw_task);
+      joints[key].push_back(row.scores.dtw_joints);
     }
+    std::cout << std::left << std::setw(30) << "method" << std::right << std::setw(12)
+              << "DTW task" << std::setw(12) << "DTW joints" << "\n";
+    for (const auto& key : order) {
+      const Summary t = summarize(task[key]), j = summarize(joints[key]);
+      std::cout << std::left << std::setw(30) << key << std::right << std::fixed
+                << std::setprecision(2) << std::setw(12) << t.mean << std::setw(12) << j.mean
+                << "\n";
+    }
+    std::cout << "\n" << result.rows.size() << " predictions (" << result.failed_rows
+              << " not ok) in " << std::setprecision(1) << result.seconds << " s; report: "
+              << (fs::path(args->output) / "report.md").string() << "\n";
   });
 }
 

@@ -127,11 +127,22 @@ TEST(Cli, JointsMatchesOracleFile) {
   EXPECT_LT(worst, 1e-6);
 }
 
-TEST(Cli, DemoRunsOnEmbeddedData) {
-  const CliRun r = run("demo");
-  EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("smoothness/config_jerk"));
-  EXPECT_THAT(r.out, HasSubstr("11 recorded reaches"));
+// The main job: learn on the embedded pairs, predict the held-out ones with every method, write
+// the report. The table printed must name the learned method and the baselines.
+TEST(Cli, DemoLearnsPredictsAndReportsOnEmbeddedData) {
+  const fs::path out = fs::temp_directory_path() / ("reachcast_demo_" + std::to_string(::getpid()));
+  const CliRun r = run("demo --samples 20 -o " + quote(out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* method : {"ioc (re-planning)", "aggressive", "conservative", "min-jerk",
+                             "nearest-neighbour", "gmm-gmr-10"}) {
+    EXPECT_THAT(r.out, HasSubstr(method));
+  }
+  EXPECT_TRUE(fs::exists(out / "report.md"));
+  std::ifstream scores(out / "scores.csv");
+  std::string header;
+  std::getline(scores, header);
+  EXPECT_EQ(header.rfind("method,replan,motion,run,dtw_task,dtw_joints,sal_task,sal_joints", 0), 0u);
+  fs::remove_all(out);
 }
 
 // Issue "Goal Set STOMP": a prediction ends within 1 cm of the recorded final palm, respects the
