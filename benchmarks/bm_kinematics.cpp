@@ -11,7 +11,8 @@ Matrix random_configurations(const HumanModel& model, int n) {
   RandomStream rng(3);
   Matrix q(kNumDof, n);
   for (int i = 0; i < n; ++i) {
-    for (int d = 0; d < kNumDof; ++d) q(d, i) = model.resting_posture()[d] + 0.6 * (rng.uniform() - 0.5);
+    for (int d = 0; d < kNumDof; ++d)
+      q(d, i) = model.resting_posture()[d] + 0.6 * (rng.uniform() - 0.5);
   }
   return q;
 }

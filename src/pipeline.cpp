@@ -8,8 +8,10 @@
 
 namespace reachcast {
 
-RecordedReach recorded_reach(const HumanModel& model, const Recording& active,
-                             const Recording* partner, const Scene* scene,
+RecordedReach recorded_reach(const HumanModel& model,
+                             const Recording& active,
+                             const Recording* partner,
+                             const Scene* scene,
                              const JointLimits& limits) {
   check_input(active.num_frames() >= 2, active.path, ": ", active.num_frames(),
               " frame(s), expected at least 2 to predict a reach");
@@ -79,9 +81,13 @@ JointLimits limits_including(const JointLimits& limits, const Configuration& q, 
   return out;
 }
 
-ReplanResult predict_reach(const GoalSetStomp& stomp, const RecordedReach& reach,
-                           const CostSpec& cost, const JointLimits& training_limits,
-                           const Scene* scene, const ReplanOptions& options, std::uint64_t seed) {
+ReplanResult predict_reach(const GoalSetStomp& stomp,
+                           const RecordedReach& reach,
+                           const CostSpec& cost,
+                           const JointLimits& training_limits,
+                           const Scene* scene,
+                           const ReplanOptions& options,
+                           std::uint64_t seed) {
   const JointLimits limits = limits_including(training_limits, reach.start, 0.01);
   ReplanProblem problem;
   problem.start = reach.start;

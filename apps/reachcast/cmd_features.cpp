@@ -18,8 +18,12 @@ namespace {
 
 /// Features of a recorded reach: the active motion resampled to `waypoints` waypoints over its
 /// duration, the partner held at its first configuration, no history (the recording's start).
-Vector recorded_features(const HumanModel& model, const FeatureSet& set, const Recording& active,
-                         const Recording* partner, const Scene* scene, int waypoints) {
+Vector recorded_features(const HumanModel& model,
+                         const FeatureSet& set,
+                         const Recording& active,
+                         const Recording* partner,
+                         const Scene* scene,
+                         int waypoints) {
   const Trajectory trajectory = to_trajectory(active, waypoints);
   FeatureContext context;
   context.model = &model;
@@ -42,7 +46,8 @@ Vector recorded_features(const HumanModel& model, const FeatureSet& set, const R
 }  // namespace
 
 void add_features(CLI::App& app) {
-  auto* cmd = app.add_subcommand("features", "Named, unweighted feature values of a recorded reach");
+  auto* cmd =
+      app.add_subcommand("features", "Named, unweighted feature values of a recorded reach");
   struct Args {
     std::string recording, partner, scene;
     int waypoints = 100;
@@ -68,8 +73,8 @@ void add_features(CLI::App& app) {
     Scene scene;
     if (!args->scene.empty()) scene = Scene::load(args->scene);
     const FeatureSet set;
-    const Vector phi = recorded_features(model, set, active, args->partner.empty() ? nullptr : &partner,
-                                         &scene, args->waypoints);
+    const Vector phi = recorded_features(
+        model, set, active, args->partner.empty() ? nullptr : &partner, &scene, args->waypoints);
     std::cout << "feature,value\n";
     for (int k = 0; k < set.size(); ++k) {
       std::cout << set.names()[k] << "," << format_number(phi[k]) << "\n";
@@ -146,17 +151,19 @@ void add_demo(CLI::App& app) {
       task[key].push_back(row.scores.dtw_task);
       joints[key].push_back(row.scores.dtw_joints);
     }
-    std::cout << std::left << std::setw(30) << "method" << std::right << std::setw(12)
-              << "DTW task" << std::setw(12) << "DTW joints" << "\n";
+    std::cout << std::left << std::setw(30) << "method" << std::right << std::setw(12) << "DTW task"
+              << std::setw(12) << "DTW joints"
+              << "\n";
     for (const auto& key : order) {
       const Summary t = summarize(task[key]), j = summarize(joints[key]);
       std::cout << std::left << std::setw(30) << key << std::right << std::fixed
                 << std::setprecision(2) << std::setw(12) << t.mean << std::setw(12) << j.mean
                 << "\n";
     }
-    std::cout << "\n" << result.rows.size() << " predictions (" << result.failed_rows
-              << " not ok) in " << std::setprecision(1) << result.seconds << " s; report: "
-              << (fs::path(args->output) / "report.md").string() << "\n";
+    std::cout << "\n"
+              << result.rows.size() << " predictions (" << result.failed_rows << " not ok) in "
+              << std::setprecision(1) << result.seconds
+              << " s; report: " << (fs::path(args->output) / "report.md").string() << "\n";
   });
 }
 

@@ -24,9 +24,11 @@ void add_predict(CLI::App& app) {
       ->required();
   cmd->add_option("--partner", args->partner, "Partner's recording of the same window");
   cmd->add_option("--scene", args->scene, "Scene JSON (obstacles)");
-  auto* preset = cmd->add_option("--preset", args->preset, "Hand-tuned cost: aggressive or conservative")
-                     ->check(CLI::IsMember({"aggressive", "conservative"}));
-  auto* weights = cmd->add_option("--weights", args->weights, "Learned weights file (reachcast learn)");
+  auto* preset =
+      cmd->add_option("--preset", args->preset, "Hand-tuned cost: aggressive or conservative")
+          ->check(CLI::IsMember({"aggressive", "conservative"}));
+  auto* weights =
+      cmd->add_option("--weights", args->weights, "Learned weights file (reachcast learn)");
   preset->excludes(weights);
   cmd->add_option("--limits", args->limits,
                   "Joint limits JSON (default: the weights file's, else the shipped T-RO limits)");
@@ -59,8 +61,8 @@ void add_predict(CLI::App& app) {
     if (!args->partner.empty()) partner = read_configuration_csv(args->partner);
     Scene scene;
     if (!args->scene.empty()) scene = Scene::load(args->scene);
-    const RecordedReach reach = recorded_reach(
-        model, active, args->partner.empty() ? nullptr : &partner, &scene, limits);
+    const RecordedReach reach =
+        recorded_reach(model, active, args->partner.empty() ? nullptr : &partner, &scene, limits);
 
     StompOptions options;
     options.seed = args->seed;
@@ -73,10 +75,11 @@ void add_predict(CLI::App& app) {
     write_configuration_csv(args->output, result.executed);
     int iterations = 0;
     for (int i : result.plan_iterations) iterations += i;
-    std::printf("%s: %s, %d plan(s), %d iterations, final goal error %.2f mm, %.1f ms, seed %llu -> %s\n",
-                cost.method.c_str(), to_string(result.status).c_str(), result.plans, iterations,
-                result.goal_error * 1e3, result.elapsed_seconds * 1e3,
-                static_cast<unsigned long long>(args->seed), args->output.c_str());
+    std::printf(
+        "%s: %s, %d plan(s), %d iterations, final goal error %.2f mm, %.1f ms, seed %llu -> %s\n",
+        cost.method.c_str(), to_string(result.status).c_str(), result.plans, iterations,
+        result.goal_error * 1e3, result.elapsed_seconds * 1e3,
+        static_cast<unsigned long long>(args->seed), args->output.c_str());
     if (result.status != ReplanStatus::ok) {
       throw UnusableResult{"prediction not usable: " + result.brief_report()};
     }

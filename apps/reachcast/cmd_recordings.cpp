@@ -64,7 +64,8 @@ void print_joints(const Recording& r) {
 }  // namespace
 
 void add_inspect(CLI::App& app) {
-  auto* cmd = app.add_subcommand("inspect", "Frames, duration, rate, DoF ranges and problems of a recording");
+  auto* cmd = app.add_subcommand("inspect",
+                                 "Frames, duration, rate, DoF ranges and problems of a recording");
   auto file = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "50-column configuration CSV")->required();
   cmd->callback([file] { print_inspect(read_configuration_csv(*file)); });
@@ -98,7 +99,8 @@ void add_limits(CLI::App& app) {
     const HumanModel model = HumanModel::load_default();
     std::vector<Recording> recordings;
     for (const auto& dir : args->data) {
-      check_input(std::filesystem::is_directory(dir), dir, ": not a folder (expected a folder of CSV recordings)");
+      check_input(std::filesystem::is_directory(dir), dir,
+                  ": not a folder (expected a folder of CSV recordings)");
       std::vector<std::string> files;
       for (const auto& e : std::filesystem::directory_iterator(dir)) {
         if (e.path().extension() == ".csv") files.push_back(e.path().string());

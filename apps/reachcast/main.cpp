@@ -5,7 +5,8 @@
 #include "reachcast/core/error.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"reachcast: learn how people reach from recorded motion and predict reaching motions"};
+  CLI::App app{
+      "reachcast: learn how people reach from recorded motion and predict reaching motions"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "reachcast 0.1.0");
   reachcast::cli::add_inspect(app);

@@ -25,8 +25,8 @@ struct RecordedReach {
   Vector3 goal = Vector3::Zero();
   double duration = 0.0;
   bool has_partner = false;
-  Motion partner;         ///< the partner's recorded motion (times from the reach's start)
-  Motion recorded;        ///< the active person's recording on its stored frames
+  Motion partner;          ///< the partner's recorded motion (times from the reach's start)
+  Motion recorded;         ///< the active person's recording on its stored frames
   int goal_obstacle = -1;  ///< scene obstacle nearest to the goal (contact rule), −1 if none
 };
 

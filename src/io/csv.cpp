@@ -15,22 +15,17 @@ namespace {
 
 std::string_view trim(std::string_view s) {
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-  while (!s.empty() && blank(s.front()))
-    s.remove_prefix(1);
-  while (!s.empty() && blank(s.back()))
-    s.remove_suffix(1);
+  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
   return s;
 }
 
 /// Parses the whole field as a number; false if it is not one (or has trailing
 /// characters).
-bool parse_number(std::string_view field, double *value) {
-  if (!field.empty() && field.front() == '+')
-    field.remove_prefix(1);
-  if (field.empty())
-    return false;
-  const auto [end, ec] =
-      std::from_chars(field.data(), field.data() + field.size(), *value);
+bool parse_number(std::string_view field, double* value) {
+  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  if (field.empty()) return false;
+  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), *value);
   return ec == std::errc() && end == field.data() + field.size();
 }
 
@@ -39,31 +34,26 @@ std::vector<std::string_view> split(std::string_view line, char delimiter) {
   std::size_t start = 0;
   while (true) {
     const std::size_t end = line.find(delimiter, start);
-    fields.push_back(trim(
-        line.substr(start, end == std::string_view::npos ? end : end - start)));
-    if (end == std::string_view::npos)
-      break;
+    fields.push_back(trim(line.substr(start, end == std::string_view::npos ? end : end - start)));
+    if (end == std::string_view::npos) break;
     start = end + 1;
   }
   return fields;
 }
 
-} // namespace
+}  // namespace
 
 void CsvReadOptions::validate() const {
-  check_argument(delimiter != '\n' && delimiter != '\r' && delimiter != '.' &&
-                     delimiter != '-',
+  check_argument(delimiter != '\n' && delimiter != '\r' && delimiter != '.' && delimiter != '-',
                  "CsvReadOptions::delimiter = '", delimiter,
                  "': must not be a line break or a character of a number");
-  check_argument(expected_columns >= 0,
-                 "CsvReadOptions::expected_columns = ", expected_columns,
+  check_argument(expected_columns >= 0, "CsvReadOptions::expected_columns = ", expected_columns,
                  ": must be ≥ 0 (0 accepts any count)");
 }
 
 int CsvTable::column(std::string_view name) const {
   for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i] == name)
-      return int(i);
+    if (header[i] == name) return int(i);
   }
   return -1;
 }
@@ -72,35 +62,32 @@ std::string CsvTable::where(Index row) const {
   return detail::concat(source, ":", lines.at(std::size_t(row)));
 }
 
-CsvTable parse_csv(std::string_view text, const std::string &source,
-                   const CsvReadOptions &options) {
+CsvTable parse_csv(std::string_view text,
+                   const std::string& source,
+                   const CsvReadOptions& options) {
   options.validate();
   CsvTable table;
   table.source = source;
-  std::vector<double> values; // row-major while reading
+  std::vector<double> values;  // row-major while reading
   Index columns = options.expected_columns;
-  int columns_line = 0; // line that fixed the column count (0: the options did)
+  int columns_line = 0;  // line that fixed the column count (0: the options did)
   int line_number = 0;
   std::size_t position = 0;
   while (position <= text.size()) {
     std::size_t end = text.find('\n', position);
-    if (end == std::string_view::npos)
-      end = text.size();
+    if (end == std::string_view::npos) end = text.size();
     const std::string_view line = text.substr(position, end - position);
     position = end + 1;
     ++line_number;
-    if (trim(line).empty())
-      continue;
+    if (trim(line).empty()) continue;
 
     const auto fields = split(line, options.delimiter);
     double first = 0;
     if (table.lines.empty() && table.header.empty() && options.allow_header &&
         !parse_number(fields[0], &first)) {
-      for (const auto &f : fields)
-        table.header.emplace_back(f);
-      check_input(columns == 0 || Index(fields.size()) == columns, source, ":",
-                  line_number, ": the header has ", fields.size(),
-                  " columns, expected ", columns);
+      for (const auto& f : fields) table.header.emplace_back(f);
+      check_input(columns == 0 || Index(fields.size()) == columns, source, ":", line_number,
+                  ": the header has ", fields.size(), " columns, expected ", columns);
       columns = Index(fields.size());
       columns_line = line_number;
       continue;
@@ -112,64 +99,55 @@ CsvTable parse_csv(std::string_view text, const std::string &source,
     if (Index(fields.size()) != columns) {
       // A last row without its newline and with too few fields: the file was
       // cut off.
-      check_input(position <= text.size() || Index(fields.size()) > columns,
-                  source, ":", line_number, ": truncated last line: found ",
-                  fields.size(), " fields, expected ", columns,
-                  " (the file ends in the middle of a row)");
+      check_input(position <= text.size() || Index(fields.size()) > columns, source, ":",
+                  line_number, ": truncated last line: found ", fields.size(), " fields, expected ",
+                  columns, " (the file ends in the middle of a row)");
       throw InputError(detail::concat(
-          source, ":", line_number, ": found ", fields.size(),
-          " fields, expected ", columns,
-          columns_line > 0 ? detail::concat(" (as on line ", columns_line, ")")
-                           : std::string()));
+          source, ":", line_number, ": found ", fields.size(), " fields, expected ", columns,
+          columns_line > 0 ? detail::concat(" (as on line ", columns_line, ")") : std::string()));
     }
     for (std::size_t i = 0; i < fields.size(); ++i) {
       double value = 0;
       const bool number = parse_number(fields[i], &value);
       if (!number || !std::isfinite(value)) {
         const std::string name =
-            i < table.header.size() ? detail::concat(" (", table.header[i], ")")
-                                    : std::string();
-        throw InputError(detail::concat(
-            source, ":", line_number, ":", i + 1, ": expected a ",
-            number ? "finite " : "", "number", name, ", found ",
-            fields[i].empty() ? std::string("an empty field")
-                              : detail::concat("'", fields[i], "'")));
+            i < table.header.size() ? detail::concat(" (", table.header[i], ")") : std::string();
+        throw InputError(detail::concat(source, ":", line_number, ":", i + 1, ": expected a ",
+                                        number ? "finite " : "", "number", name, ", found ",
+                                        fields[i].empty() ? std::string("an empty field")
+                                                          : detail::concat("'", fields[i], "'")));
       }
       values.push_back(value);
     }
     table.lines.push_back(line_number);
   }
   check_input(!table.lines.empty(), source,
-              ": no data rows (expected lines of numbers separated by '",
-              options.delimiter, "')");
+              ": no data rows (expected lines of numbers separated by '", options.delimiter, "')");
   const Index rows = Index(table.lines.size());
   table.values =
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                     Eigen::RowMajor>>(values.data(), rows,
-                                                       columns);
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          values.data(), rows, columns);
   return table;
 }
 
-CsvTable read_csv(const std::string &path, const CsvReadOptions &options) {
+CsvTable read_csv(const std::string& path, const CsvReadOptions& options) {
   return parse_csv(read_text_file(path), path, options);
 }
 
-CsvTable read_numeric_file(const std::string &path, int columns,
-                           std::string_view format) {
+CsvTable read_numeric_file(const std::string& path, int columns, std::string_view format) {
   const std::string text = read_text_file(path);
   check_input(text.find_first_not_of(" \t\r\n") != std::string::npos, path,
-              ": empty file (expected rows of ", columns,
-              " comma-separated numbers, the ", format, " format)");
+              ": empty file (expected rows of ", columns, " comma-separated numbers, the ", format,
+              " format)");
   CsvReadOptions options;
   options.expected_columns = columns;
   options.allow_header = false;
   return parse_csv(text, path, options);
 }
 
-std::string read_text_file(const std::string &path) {
+std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  check_input(bool(in), path, ": cannot open the file (", std::strerror(errno),
-              ")");
+  check_input(bool(in), path, ": cannot open the file (", std::strerror(errno), ")");
   std::ostringstream text;
   text << in.rdbuf();
   check_input(!in.bad(), path, ": cannot read the file");
@@ -177,19 +155,16 @@ std::string read_text_file(const std::string &path) {
 }
 
 std::string format_number(double value) {
-  if (std::isnan(value))
-    return "nan";
-  if (std::isinf(value))
-    return value > 0 ? "inf" : "-inf";
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   char buffer[128];
   // Fixed notation is easy to read and diff; beyond 1e15 it would need more
   // digits than exist.
   if (std::abs(value) < 1e15) {
-    const auto fixed = std::to_chars(buffer, buffer + sizeof buffer, value,
-                                     std::chars_format::fixed, 9);
+    const auto fixed =
+        std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, 9);
     double back = 0;
-    if (fixed.ec == std::errc() &&
-        std::from_chars(buffer, fixed.ptr, back).ec == std::errc() &&
+    if (fixed.ec == std::errc() && std::from_chars(buffer, fixed.ptr, back).ec == std::errc() &&
         back == value) {
       return std::string(buffer, fixed.ptr);
     }
@@ -198,13 +173,12 @@ std::string format_number(double value) {
   return std::string(buffer, shortest.ptr);
 }
 
-void append_csv_row(const Eigen::Ref<const Vector> &values, std::string *out) {
+void append_csv_row(const Eigen::Ref<const Vector>& values, std::string* out) {
   for (Index i = 0; i < values.size(); ++i) {
-    if (i > 0)
-      out->push_back(',');
+    if (i > 0) out->push_back(',');
     out->append(format_number(values[i]));
   }
   out->push_back('\n');
 }
 
-} // namespace reachcast
+}  // namespace reachcast

@@ -11,29 +11,29 @@
 namespace reachcast {
 namespace {
 
-constexpr std::array<int, 6> kArmDofs = {dof::kShoulderY1, dof::kShoulderX,
-                                         dof::kShoulderY2, dof::kElbowZ,
-                                         dof::kElbowX,     dof::kElbowY};
-constexpr std::array<int, 3> kWristDofs = {dof::kWristZ, dof::kWristX,
-                                           dof::kWristY};
+constexpr std::array<int, 6> kArmDofs = {dof::kShoulderY1, dof::kShoulderX, dof::kShoulderY2,
+                                         dof::kElbowZ,     dof::kElbowX,    dof::kElbowY};
+constexpr std::array<int, 3> kWristDofs = {dof::kWristZ, dof::kWristX, dof::kWristY};
 
-Vector3 joint_axis(const HumanModel &model, const KinematicsData &fk, int i) {
-  const Joint &j = model.joint(i);
+Vector3 joint_axis(const HumanModel& model, const KinematicsData& fk, int i) {
+  const Joint& j = model.joint(i);
   return j.axis_sign * fk.joint_rotation[size_t(i)].col(j.axis_index);
 }
 
-Vector3 hand_direction(const KinematicsData &fk) {
-  return -fk.hand_rotation.col(1);
-}
+Vector3 hand_direction(const KinematicsData& fk) { return -fk.hand_rotation.col(1); }
 
 // Residual and Jacobian of one stage: elbow and wrist positions (arm) or hand
 // direction (wrist).
 template <int N, int R>
-void stage_residual(const HumanModel &model, const Configuration &q, bool arm,
-                    const Vector3 &elbow, const Vector3 &wrist,
-                    const Vector3 &direction, const std::array<int, N> &dofs,
-                    Eigen::Matrix<double, R, 1> *r,
-                    Eigen::Matrix<double, R, N> *jac) {
+void stage_residual(const HumanModel& model,
+                    const Configuration& q,
+                    bool arm,
+                    const Vector3& elbow,
+                    const Vector3& wrist,
+                    const Vector3& direction,
+                    const std::array<int, N>& dofs,
+                    Eigen::Matrix<double, R, 1>* r,
+                    Eigen::Matrix<double, R, N>* jac) {
   KinematicsData fk;
   forward_kinematics(model, q, &fk);
   if (arm) {
@@ -42,17 +42,15 @@ void stage_residual(const HumanModel &model, const Configuration &q, bool arm,
   } else {
     r->template head<3>() = hand_direction(fk) - direction;
   }
-  if (!jac)
-    return;
+  if (!jac) return;
   for (int c = 0; c < N; ++c) {
     const int i = dofs[size_t(c)];
     const Vector3 axis = joint_axis(model, fk, i);
-    const Vector3 &o = fk.joint_position[size_t(i)];
+    const Vector3& o = fk.joint_position[size_t(i)];
     if (arm) {
       // A joint moves a point only if the point is downstream of it.
       jac->template block<3, 1>(0, c) =
-          i < dof::kElbowZ ? Vector3(axis.cross(fk.point(Point::elbow) - o))
-                           : Vector3::Zero();
+          i < dof::kElbowZ ? Vector3(axis.cross(fk.point(Point::elbow) - o)) : Vector3::Zero();
       jac->template block<3, 1>(3, c) = axis.cross(fk.point(Point::wrist) - o);
     } else {
       jac->template block<3, 1>(0, c) = axis.cross(hand_direction(fk));
@@ -64,63 +62,57 @@ void stage_residual(const HumanModel &model, const Configuration &q, bool arm,
 // Returns true if the residual norm fell below the tolerance or stopped
 // decreasing (a stationary point).
 template <int N, int R>
-bool solve_stage(const HumanModel &model, const FitOptions &options, bool arm,
-                 const Vector3 &elbow, const Vector3 &wrist,
-                 const Vector3 &direction, const std::array<int, N> &dofs,
-                 Configuration *q) {
+bool solve_stage(const HumanModel& model,
+                 const FitOptions& options,
+                 bool arm,
+                 const Vector3& elbow,
+                 const Vector3& wrist,
+                 const Vector3& direction,
+                 const std::array<int, N>& dofs,
+                 Configuration* q) {
   Eigen::Matrix<double, R, 1> r, r_try;
   Eigen::Matrix<double, R, N> jac;
   double lambda = 1e-4;
   stage_residual<N, R>(model, *q, arm, elbow, wrist, direction, dofs, &r, &jac);
   double cost = r.squaredNorm();
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (std::sqrt(cost) < options.tolerance)
-      return true;
+    if (std::sqrt(cost) < options.tolerance) return true;
     const Eigen::Matrix<double, N, 1> gradient = jac.transpose() * r;
-    if (gradient.norm() < 1e-15)
-      return true;
+    if (gradient.norm() < 1e-15) return true;
     Eigen::Matrix<double, N, N> h = jac.transpose() * jac;
     h.diagonal().array() += lambda;
     const Eigen::Matrix<double, N, 1> step = -h.ldlt().solve(gradient);
     Configuration q_try = *q;
-    for (int c = 0; c < N; ++c)
-      q_try[dofs[size_t(c)]] += step[c];
-    stage_residual<N, R>(model, q_try, arm, elbow, wrist, direction, dofs,
-                         &r_try, nullptr);
+    for (int c = 0; c < N; ++c) q_try[dofs[size_t(c)]] += step[c];
+    stage_residual<N, R>(model, q_try, arm, elbow, wrist, direction, dofs, &r_try, nullptr);
     const double cost_try = r_try.squaredNorm();
     if (cost_try < cost) {
       *q = q_try;
       lambda = std::max(lambda / 3, 1e-12);
-      stage_residual<N, R>(model, *q, arm, elbow, wrist, direction, dofs, &r,
-                           &jac);
+      stage_residual<N, R>(model, *q, arm, elbow, wrist, direction, dofs, &r, &jac);
       cost = cost_try;
     } else {
       lambda *= 4;
-      if (lambda > 1e8)
-        return std::sqrt(cost) < 1e-6;
+      if (lambda > 1e8) return std::sqrt(cost) < 1e-6;
     }
   }
   return std::sqrt(cost) < options.tolerance;
 }
 
-} // namespace
+}  // namespace
 
 void FitOptions::validate() const {
   check_argument(torso.allFinite(), "FitOptions::torso = (", torso.transpose(),
                  "): must be finite");
   check_argument(shoulder_offset.allFinite(), "FitOptions::shoulder_offset = (",
                  shoulder_offset.transpose(), "): must be finite");
-  check_argument(std::isfinite(yaw), "FitOptions::yaw = ", yaw,
-                 ": must be finite");
-  check_argument(max_iterations >= 1,
-                 "FitOptions::max_iterations = ", max_iterations,
+  check_argument(std::isfinite(yaw), "FitOptions::yaw = ", yaw, ": must be finite");
+  check_argument(max_iterations >= 1, "FitOptions::max_iterations = ", max_iterations,
                  ": must be >= 1");
-  check_argument(tolerance > 0, "FitOptions::tolerance = ", tolerance,
-                 ": must be > 0");
+  check_argument(tolerance > 0, "FitOptions::tolerance = ", tolerance, ": must be > 0");
 }
 
-JointCentreRecording read_joint_centre_csv(const std::string &path,
-                                           double rate) {
+JointCentreRecording read_joint_centre_csv(const std::string& path, double rate) {
   check_input(rate > 0 && std::isfinite(rate), path, ": frame rate ", rate,
               " Hz (expected a positive number)");
   const CsvTable table = read_numeric_file(path, 12, "joint-centre");
@@ -129,29 +121,27 @@ JointCentreRecording read_joint_centre_csv(const std::string &path,
   r.rate = rate;
   r.points = table.values.transpose();
   r.time.resize(size_t(table.num_rows()));
-  for (Index f = 0; f < table.num_rows(); ++f)
-    r.time[size_t(f)] = double(f) / rate;
+  for (Index f = 0; f < table.num_rows(); ++f) r.time[size_t(f)] = double(f) / rate;
   return r;
 }
 
-Recording fit_configurations(const JointCentreRecording &recording,
-                             const HumanModel &model,
-                             const FitOptions &options) {
+Recording fit_configurations(const JointCentreRecording& recording,
+                             const HumanModel& model,
+                             const FitOptions& options) {
   options.validate();
   const Index frames = recording.num_frames();
   check_input(frames > 0, recording.path, ": no frame to fit");
   double yaw = options.yaw;
   if (options.estimate_yaw) {
     const Vector3 d = recording.wrist(frames - 1) - recording.shoulder(0);
-    if (d.head<2>().norm() > 0.01)
-      yaw = std::atan2(d.y(), d.x());
+    if (d.head<2>().norm() > 0.01) yaw = std::atan2(d.y(), d.x());
   }
 
   Recording out;
   out.path = recording.path;
   out.time = recording.time;
   out.positions.resize(kNumDof, frames);
-  FitResidual &fit = out.report.fit;
+  FitResidual& fit = out.report.fit;
   fit.fitted = true;
 
   Configuration q = model.resting_posture();
@@ -172,11 +162,9 @@ Recording fit_configurations(const JointCentreRecording &recording,
 
   double elbow_sq = 0, wrist_sq = 0, direction_sq = 0;
   for (Index f = 0; f < frames; ++f) {
-    const Vector3 s = recording.shoulder(f), e = recording.elbow(f),
-                  w = recording.wrist(f);
+    const Vector3 s = recording.shoulder(f), e = recording.elbow(f), w = recording.wrist(f);
     const Vector3 pelvis = s - shoulder_offset;
-    for (int a = 0; a < 3; ++a)
-      q[dof::kPelvisTransX + a] = pelvis[a];
+    for (int a = 0; a < 3; ++a) q[dof::kPelvisTransX + a] = pelvis[a];
     q[dof::kArmTrans] = (e - s).norm();
     q[dof::kForeArmTrans] = (w - e).norm();
     Vector3 direction = recording.marker(f) - w;
@@ -184,13 +172,9 @@ Recording fit_configurations(const JointCentreRecording &recording,
                 ": hand marker coincides with the wrist (expected it beyond "
                 "the wrist)");
     direction.normalize();
-    bool ok =
-        solve_stage<6, 6>(model, options, true, e, w, direction, kArmDofs, &q);
-    ok = solve_stage<3, 3>(model, options, false, e, w, direction, kWristDofs,
-                           &q) &&
-         ok;
-    if (!ok)
-      ++fit.unconverged_frames;
+    bool ok = solve_stage<6, 6>(model, options, true, e, w, direction, kArmDofs, &q);
+    ok = solve_stage<3, 3>(model, options, false, e, w, direction, kWristDofs, &q) && ok;
+    if (!ok) ++fit.unconverged_frames;
     out.positions.col(f) = q;
 
     forward_kinematics(model, q, &fk);
@@ -210,11 +194,10 @@ Recording fit_configurations(const JointCentreRecording &recording,
   fit.direction_rms = std::sqrt(direction_sq / double(frames));
 
   RecordingOptions clean;
-  clean.repair_euler =
-      false; // the warm-started fit is continuous; this only fills the report
+  clean.repair_euler = false;  // the warm-started fit is continuous; this only fills the report
   clean.model = &model;
   clean_recording(&out, clean);
   return out;
 }
 
-} // namespace reachcast
+}  // namespace reachcast

@@ -272,9 +272,8 @@ IocResult learn_weights(const FeatureData& data, const IocOptions& options) {
       double within = 0;
       for (int d = 0; d < data.num_demonstrations(); ++d) {
         if (data.num_samples(d) == 0) continue;
-        within = std::max(within, (data.samples(d).row(k).array() - data.demonstration(d)[k])
-                                      .abs()
-                                      .maxCoeff());
+        within = std::max(
+            within, (data.samples(d).row(k).array() - data.demonstration(d)[k]).abs().maxCoeff());
       }
       if (norm.scale[k] > 0 && within * norm.scale[k] > 1e-9) {
         learned.push_back(k);

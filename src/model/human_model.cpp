@@ -26,7 +26,7 @@ const std::array<std::string_view, kNumDof>& dof_names() {
 
 const std::array<int, kNumDof>& dof_csv_columns() {
   static const std::array<int, kNumDof> columns = {1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12,
-                                                    17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27};
+                                                   17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27};
   return columns;
 }
 
@@ -46,8 +46,11 @@ Vector3 to_vector(const urdf::Vector3& v) { return Vector3(v.x, v.y, v.z); }
 
 /// Transform of the fixed joints from link `from` down to link `to` (to is a descendant of from).
 /// Returns false if `to` is not reached through fixed joints only.
-bool fixed_chain(const urdf::ModelInterface& urdf, const std::string& from, const std::string& to,
-                 Vector3* translation, Matrix3* rotation) {
+bool fixed_chain(const urdf::ModelInterface& urdf,
+                 const std::string& from,
+                 const std::string& to,
+                 Vector3* translation,
+                 Matrix3* rotation) {
   *translation = Vector3::Zero();
   *rotation = Matrix3::Identity();
   std::string link = to;
@@ -66,7 +69,9 @@ bool fixed_chain(const urdf::ModelInterface& urdf, const std::string& from, cons
   return true;
 }
 
-double cylinder_radius(const urdf::ModelInterface& urdf, const std::string& link, double fallback,
+double cylinder_radius(const urdf::ModelInterface& urdf,
+                       const std::string& link,
+                       double fallback,
                        double* length = nullptr) {
   auto l = urdf.getLink(link);
   if (!l || !l->collision || !l->collision->geometry) return fallback;

@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "reachcast/core/error.hpp"
 #include "reachcast/core/atomic_file.hpp"
+#include "reachcast/core/error.hpp"
 #include "reachcast/model/human_model.hpp"
 
 namespace reachcast {
@@ -16,64 +16,62 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double number_field(const nlohmann::json &object, const std::string &path,
-                    const std::string &dof, const char *key) {
+double number_field(const nlohmann::json& object,
+                    const std::string& path,
+                    const std::string& dof,
+                    const char* key) {
   check_input(object.contains(key), path, ": field '", dof, ".", key,
               "' is missing (expected a number)");
-  const auto &v = object.at(key);
-  check_input(v.is_number() && std::isfinite(v.get<double>()), path,
-              ": field '", dof, ".", key, "': expected a finite number, found ",
-              v.dump());
+  const auto& v = object.at(key);
+  check_input(v.is_number() && std::isfinite(v.get<double>()), path, ": field '", dof, ".", key,
+              "': expected a finite number, found ", v.dump());
   return v.get<double>();
 }
 
-bool bool_field(const nlohmann::json &object, const std::string &path,
-                const std::string &dof, const char *key, bool fallback) {
-  if (!object.contains(key))
-    return fallback;
-  const auto &v = object.at(key);
-  check_input(v.is_boolean(), path, ": field '", dof, ".", key,
-              "': expected true or false, found ", v.dump());
+bool bool_field(const nlohmann::json& object,
+                const std::string& path,
+                const std::string& dof,
+                const char* key,
+                bool fallback) {
+  if (!object.contains(key)) return fallback;
+  const auto& v = object.at(key);
+  check_input(v.is_boolean(), path, ": field '", dof, ".", key, "': expected true or false, found ",
+              v.dump());
   return v.get<bool>();
 }
 
-} // namespace
+}  // namespace
 
 double wrap_into(double angle, double lower) {
   double r = angle - kTwoPi * std::floor((angle - lower) / kTwoPi);
   // Rounding can land on the open end.
-  if (r >= lower + kTwoPi)
-    r -= kTwoPi;
-  if (r < lower)
-    r = lower;
+  if (r >= lower + kTwoPi) r -= kTwoPi;
+  if (r < lower) r = lower;
   return r;
 }
 
-bool JointLimits::contains(const Configuration &q, double tol) const {
+bool JointLimits::contains(const Configuration& q, double tol) const {
   for (int i = 0; i < kNumDof; ++i) {
-    if (bounded(i) && (q[i] < lower[i] - tol || q[i] > upper[i] + tol))
-      return false;
+    if (bounded(i) && (q[i] < lower[i] - tol || q[i] > upper[i] + tol)) return false;
   }
   return true;
 }
 
-Configuration JointLimits::clamp(const Configuration &q) const {
+Configuration JointLimits::clamp(const Configuration& q) const {
   Configuration out = q;
   for (int i = 0; i < kNumDof; ++i) {
-    if (bounded(i))
-      out[i] = std::min(std::max(q[i], lower[i]), upper[i]);
+    if (bounded(i)) out[i] = std::min(std::max(q[i], lower[i]), upper[i]);
   }
   return out;
 }
 
 Configuration JointLimits::range() const {
   Configuration r;
-  for (int i = 0; i < kNumDof; ++i)
-    r[i] = bounded(i) ? upper[i] - lower[i] : kTwoPi;
+  for (int i = 0; i < kNumDof; ++i) r[i] = bounded(i) ? upper[i] - lower[i] : kTwoPi;
   return r;
 }
 
-void JointLimits::save(const std::string &path) const {
+void JointLimits::save(const std::string& path) const {
   write_file_atomically(path, to_json() + "\n");
 }
 
@@ -92,65 +90,55 @@ std::string JointLimits::to_json() const {
   return j.dump(2);
 }
 
-JointLimits JointLimits::load(const std::string &path) {
+JointLimits JointLimits::load(const std::string& path) {
   std::ifstream in(path);
   check_input(bool(in), path, ": cannot open the joint-limits file");
-  const std::string text((std::istreambuf_iterator<char>(in)),
-                         std::istreambuf_iterator<char>());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return from_json(text, path);
 }
 
-JointLimits JointLimits::from_json(const std::string &text,
-                                   const std::string &path) {
+JointLimits JointLimits::from_json(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error &e) {
-    throw InputError(
-        detail::concat(path, ": not valid JSON at byte ", e.byte,
-                       " (expected a JSON object keyed by DoF name)"));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(detail::concat(path, ": not valid JSON at byte ", e.byte,
+                                    " (expected a JSON object keyed by DoF name)"));
   }
-  check_input(j.is_object(), path,
-              ": expected a JSON object keyed by DoF name, found ",
+  check_input(j.is_object(), path, ": expected a JSON object keyed by DoF name, found ",
               j.type_name());
   JointLimits limits;
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key() == "source") {
-      check_input(it->is_string(), path,
-                  ": field 'source': expected a string, found ", it->dump());
+      check_input(it->is_string(), path, ": field 'source': expected a string, found ", it->dump());
       limits.source = it->get<std::string>();
     } else if (it.key() == "margin") {
-      check_input(it->is_number(), path,
-                  ": field 'margin': expected a number, found ", it->dump());
+      check_input(it->is_number(), path, ": field 'margin': expected a number, found ", it->dump());
       limits.margin = it->get<double>();
     } else {
       bool known = false;
-      for (const auto &name : dof_names())
-        known = known || name == it.key();
-      check_input(
-          known, path, ": field '", it.key(),
-          "' is not a DoF name (expected 'source', 'margin' or a DoF such as "
-          "'rShoulderY1')");
+      for (const auto& name : dof_names()) known = known || name == it.key();
+      check_input(known, path, ": field '", it.key(),
+                  "' is not a DoF name (expected 'source', 'margin' or a DoF such as "
+                  "'rShoulderY1')");
     }
   }
   for (int i = 0; i < kNumDof; ++i) {
     const std::string name(dof_names()[size_t(i)]);
-    check_input(
-        j.contains(name), path, ": field '", name,
-        "' is missing (expected {\"lower\": number, \"upper\": number})");
-    const auto &d = j[name];
+    check_input(j.contains(name), path, ": field '", name,
+                "' is missing (expected {\"lower\": number, \"upper\": number})");
+    const auto& d = j[name];
     check_input(d.is_object(), path, ": field '", name,
-                "': expected an object {\"lower\", \"upper\"}, found ",
-                d.dump());
+                "': expected an object {\"lower\", \"upper\"}, found ", d.dump());
     limits.lower[i] = number_field(d, path, name, "lower");
     limits.upper[i] = number_field(d, path, name, "upper");
     limits.bounded[size_t(i)] = bool_field(d, path, name, "bounded", true);
     limits.circular[size_t(i)] = bool_field(d, path, name, "circular", false);
-    check_input(limits.lower[i] <= limits.upper[i], path, ": field '", name,
-                "': lower ", limits.lower[i], " is greater than upper ",
-                limits.upper[i], " (expected lower <= upper)");
+    check_input(limits.lower[i] <= limits.upper[i], path, ": field '", name, "': lower ",
+                limits.lower[i], " is greater than upper ", limits.upper[i],
+                " (expected lower <= upper)");
   }
   return limits;
 }
 
-} // namespace reachcast
+}  // namespace reachcast

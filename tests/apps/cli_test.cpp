@@ -46,7 +46,8 @@ CliRun run(const std::string& args) {
 std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
 
 fs::path write_temp(const std::string& name, const std::string& content) {
-  const fs::path dir = fs::temp_directory_path() / ("reachcast_cli_in_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("reachcast_cli_in_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / name;
   std::ofstream(p) << content;
@@ -66,7 +67,8 @@ void expect_one_line_error(const CliRun& r, const std::string& mentions) {
 }
 
 TEST(Cli, HelpForEverySubcommand) {
-  for (const char* sub : {"", "inspect", "joints", "limits", "features", "demo", "predict", "learn"}) {
+  for (const char* sub :
+       {"", "inspect", "joints", "limits", "features", "demo", "predict", "learn"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_THAT(r.out, HasSubstr("Usage")) << sub;
@@ -100,8 +102,8 @@ TEST(Cli, BadInputIsOneLineWithPositionAndExitCode2) {
 
   const auto scene = write_temp("scene.json", R"({"obstacles": [{"name": "a", "shape": "cone"}]})");
   const auto recording = testing::tro_training() / "human_one" / "[0235-0413]_human1_.csv";
-  expect_one_line_error(run("features --recording " + quote(recording) + " --scene " + quote(scene)),
-                        "cone");
+  expect_one_line_error(
+      run("features --recording " + quote(recording) + " --scene " + quote(scene)), "cone");
 }
 
 // `joints` writes the header of the issue and a row per frame whose numbers reproduce the oracle.
@@ -116,8 +118,8 @@ TEST(Cli, JointsMatchesOracleFile) {
             "palm_qw,palm_qx,palm_qy,palm_qz");
   const auto printed = write_temp("joints.csv", r.out);
   const auto got = testing::read_numbers(printed);
-  const auto expected =
-      testing::read_numbers(testing::shared_data() / "tro2016" / "joint-centres" / "human_one" / name);
+  const auto expected = testing::read_numbers(testing::shared_data() / "tro2016" / "joint-centres" /
+                                              "human_one" / name);
   ASSERT_EQ(got.size(), expected.size());
   double worst = 0;
   for (size_t f = 0; f < got.size(); ++f) {
@@ -141,7 +143,8 @@ TEST(Cli, DemoLearnsPredictsAndReportsOnEmbeddedData) {
   std::ifstream scores(out / "scores.csv");
   std::string header;
   std::getline(scores, header);
-  EXPECT_EQ(header.rfind("method,replan,motion,run,dtw_task,dtw_joints,sal_task,sal_joints", 0), 0u);
+  EXPECT_EQ(header.rfind("method,replan,motion,run,dtw_task,dtw_joints,sal_task,sal_joints", 0),
+            0u);
   fs::remove_all(out);
 }
 
@@ -154,7 +157,8 @@ TEST(Cli, PredictEndsAtGoalWithinLimitsAboveTableAndThreadIndependent) {
   const auto active = root / "human_one" / (name + "_human1_.csv");
   const auto partner = root / "human_two" / (name + "_human2_.csv");
   const auto scene_path = testing::shared_data() / "tro2016" / "scene.json";
-  const fs::path dir = fs::temp_directory_path() / ("reachcast_predict_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("reachcast_predict_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string common = "predict --recording " + quote(active) + " --partner " +
                              quote(partner) + " --scene " + quote(scene_path) +
@@ -206,14 +210,13 @@ TEST(Cli, PredictEndsAtGoalWithinLimitsAboveTableAndThreadIndependent) {
 
 TEST(Cli, PredictRefusesBadInputAndNeedsACost) {
   const auto active = testing::tro_training() / "human_one" / "[0593-0731]_human1_.csv";
-  expect_one_line_error(run("predict --recording " + quote(active) + " -o /tmp/x.csv"),
-                        "--preset");
+  expect_one_line_error(run("predict --recording " + quote(active) + " -o /tmp/x.csv"), "--preset");
   expect_one_line_error(
       run("predict --recording " + quote(active) + " --preset bold -o /tmp/x.csv"), "bold");
   const auto nan = write_temp("w.json", R"({"weights": {"smoothness/config_jerk": "x"}})");
-  expect_one_line_error(run("predict --recording " + quote(active) + " --weights " + quote(nan) +
-                            " -o /tmp/x.csv"),
-                        "w.json");
+  expect_one_line_error(
+      run("predict --recording " + quote(active) + " --weights " + quote(nan) + " -o /tmp/x.csv"),
+      "w.json");
 }
 
 }  // namespace

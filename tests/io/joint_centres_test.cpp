@@ -18,15 +18,15 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-const HumanModel &model() {
+const HumanModel& model() {
   static const HumanModel m = HumanModel::load_default();
   return m;
 }
 
-std::string error_of(const std::function<void()> &f) {
+std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const InputError &e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "(no InputError)";
@@ -41,27 +41,24 @@ TEST(ReadJointCentreCsv, ReadsUolaAndRejectsBadInput) {
   EXPECT_EQ(r.elbow(0).x(), rows[0][3]);
   EXPECT_NEAR(r.time.back(), double(rows.size() - 1) / 120, 1e-12);
 
-  const fs::path dir =
-      fs::temp_directory_path() / "reachcast_io_joint_centres_test";
+  const fs::path dir = fs::temp_directory_path() / "reachcast_io_joint_centres_test";
   fs::create_directories(dir);
   const std::string good = "1,2,3,4,5,6,7,8,9,10,11,12\n";
-  const auto write = [&](const std::string &name, const std::string &text) {
+  const auto write = [&](const std::string& name, const std::string& text) {
     const std::string p = (dir / name).string();
     std::ofstream(p) << text;
     return p;
   };
   std::string p = write("count.csv", good + "1,2,3\n");
-  EXPECT_THAT(
-      error_of([&] { read_joint_centre_csv(p); }),
-      AllOf(HasSubstr(p + ":2:"), HasSubstr("found 3 fields, expected 12")));
+  EXPECT_THAT(error_of([&] { read_joint_centre_csv(p); }),
+              AllOf(HasSubstr(p + ":2:"), HasSubstr("found 3 fields, expected 12")));
   p = write("text.csv", good + "1,2,3,4,x5,6,7,8,9,10,11,12\n");
   EXPECT_THAT(error_of([&] { read_joint_centre_csv(p); }),
               AllOf(HasSubstr(p + ":2:5:"), HasSubstr("'x5'")));
   p = write("truncated.csv", good + "1,2,3,4");
   EXPECT_THAT(error_of([&] { read_joint_centre_csv(p); }),
               AllOf(HasSubstr(p + ":2:"), HasSubstr("truncated")));
-  EXPECT_THAT(error_of([&] { read_joint_centre_csv(p, 0); }),
-              HasSubstr("rate"));
+  EXPECT_THAT(error_of([&] { read_joint_centre_csv(p, 0); }), HasSubstr("rate"));
   fs::remove_all(dir);
 }
 
@@ -116,22 +113,18 @@ TEST(FitConfigurations, RecoversSyntheticJointCentres) {
     EXPECT_LT((fk.point(Point::wrist) - jc.wrist(f)).norm(), 1e-6);
     // The pelvis, lengths and offsets are those of the truth (same torso and
     // shoulder offsets).
-    EXPECT_LT(
-        (r.positions.col(f).head<3>() - truth[size_t(f)].head<3>()).norm(),
-        1e-9);
-    EXPECT_NEAR(r.positions(dof::kArmTrans, f),
-                truth[size_t(f)][dof::kArmTrans], 1e-12);
+    EXPECT_LT((r.positions.col(f).head<3>() - truth[size_t(f)].head<3>()).norm(), 1e-9);
+    EXPECT_NEAR(r.positions(dof::kArmTrans, f), truth[size_t(f)][dof::kArmTrans], 1e-12);
   }
 }
 
 // Real single-arm reaches: the arm reaches every recorded elbow and wrist and
 // points at the marker.
 TEST(FitConfigurations, FitsRealUolaReaches) {
-  for (const char *name : {"traj_1.csv", "traj_57.csv", "traj_103.csv"}) {
-    const auto jc = read_joint_centre_csv(
-        (testing::shared_data() / "uola" / name).string());
+  for (const char* name : {"traj_1.csv", "traj_57.csv", "traj_103.csv"}) {
+    const auto jc = read_joint_centre_csv((testing::shared_data() / "uola" / name).string());
     const Recording r = fit_configurations(jc, model());
-    const FitResidual &fit = r.report.fit;
+    const FitResidual& fit = r.report.fit;
     EXPECT_LT(fit.elbow_max, 0.01) << name << ": " << r.report.summary();
     EXPECT_LT(fit.wrist_max, 0.01) << name << ": " << r.report.summary();
     EXPECT_LT(fit.direction_max, 0.05) << name << ": " << r.report.summary();
@@ -141,5 +134,5 @@ TEST(FitConfigurations, FitsRealUolaReaches) {
   }
 }
 
-} // namespace
-} // namespace reachcast
+}  // namespace
+}  // namespace reachcast

@@ -21,7 +21,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 constexpr double kPi = std::numbers::pi;
 
-const HumanModel &model() {
+const HumanModel& model() {
   static const HumanModel m = HumanModel::load_default();
   return m;
 }
@@ -29,8 +29,7 @@ const HumanModel &model() {
 TEST(WrapInto, LandsInHalfOpenWindowByWholeTurns) {
   RandomStream rng(1);
   for (int k = 0; k < 1000; ++k) {
-    const double angle = 40 * (rng.uniform() - 0.5),
-                 lower = 10 * (rng.uniform() - 0.5);
+    const double angle = 40 * (rng.uniform() - 0.5), lower = 10 * (rng.uniform() - 0.5);
     const double w = wrap_into(angle, lower);
     EXPECT_GE(w, lower);
     EXPECT_LT(w, lower + 2 * kPi);
@@ -41,12 +40,11 @@ TEST(WrapInto, LandsInHalfOpenWindowByWholeTurns) {
   EXPECT_LT(wrap_into(kPi, -kPi), kPi);
 }
 
-Recording recording_of(const Matrix &positions) {
+Recording recording_of(const Matrix& positions) {
   Recording r;
   r.positions = positions;
   r.time.resize(size_t(positions.cols()));
-  for (size_t f = 0; f < r.time.size(); ++f)
-    r.time[f] = 0.01 * double(f);
+  for (size_t f = 0; f < r.time.size(); ++f) r.time[f] = 0.01 * double(f);
   return r;
 }
 
@@ -58,14 +56,13 @@ TEST(DeriveJointLimits, ArcsMarginsAndUnbounded) {
   for (int f = 0; f < 200; ++f) {
     const double s = f / 199.0;
     q(dof::kPelvisTransZ, f) = 1.0 + 0.2 * s;
-    q(dof::kWristZ, f) = 2.8 + 0.8 * s;      // 2.8 → 3.6, i.e. across π
-    q(dof::kElbowY, f) = -kPi + 2 * kPi * s; // the whole circle
+    q(dof::kWristZ, f) = 2.8 + 0.8 * s;       // 2.8 → 3.6, i.e. across π
+    q(dof::kElbowY, f) = -kPi + 2 * kPi * s;  // the whole circle
     q(dof::kShoulderX, f) = -1.0 + 0.5 * s;
   }
-  const JointLimits l =
-      derive_joint_limits({recording_of(q)}, model(), 0.02, 0.05);
+  const JointLimits l = derive_joint_limits({recording_of(q)}, model(), 0.02, 0.05);
   EXPECT_NEAR(l.lower[dof::kPelvisTransZ], 1.0 - 0.02,
-              1e-12); // 5 % of 0.2 < 0.02
+              1e-12);  // 5 % of 0.2 < 0.02
   EXPECT_NEAR(l.upper[dof::kPelvisTransZ], 1.2 + 0.02, 1e-12);
   EXPECT_FALSE(l.circular[dof::kPelvisTransZ]);
   EXPECT_TRUE(l.bounded[dof::kPelvisRotX]);
@@ -87,11 +84,9 @@ TEST(DeriveJointLimits, ArcsMarginsAndUnbounded) {
   EXPECT_LT(wrapped(dof::kWristZ, 199), 0);
   const Recording w = wrap_into_limits(recording_of(wrapped.rightCols(1)), l);
   EXPECT_NEAR(w.positions(dof::kWristZ, 0), 3.6, 1e-12);
-  for (int f = 0; f < 200; ++f)
-    EXPECT_TRUE(l.contains(q.col(f))) << f;
+  for (int f = 0; f < 200; ++f) EXPECT_TRUE(l.contains(q.col(f))) << f;
   EXPECT_THROW(derive_joint_limits({}, model()), InputError);
-  EXPECT_THROW(derive_joint_limits({recording_of(q)}, model(), -1.0),
-               std::invalid_argument);
+  EXPECT_THROW(derive_joint_limits({recording_of(q)}, model(), -1.0), std::invalid_argument);
 }
 
 TEST(JointLimits, ContainsClampRange) {
@@ -118,15 +113,15 @@ TEST(JointLimits, ContainsClampRange) {
 // recording is brought into the limits' 2π lift.
 TEST(DeriveJointLimits, TrainingLimitsContainEveryTrainingFrame) {
   std::vector<Recording> recordings;
-  for (const char *who : {"human_one", "human_two"}) {
-    for (const auto &f : testing::csv_files(testing::tro_training() / who)) {
+  for (const char* who : {"human_one", "human_two"}) {
+    for (const auto& f : testing::csv_files(testing::tro_training() / who)) {
       recordings.push_back(read_configuration_csv(f.string()));
     }
   }
   ASSERT_EQ(recordings.size(), 146u);
   const JointLimits limits = derive_joint_limits(recordings, model());
   Index frames = 0;
-  for (const auto &r : recordings) {
+  for (const auto& r : recordings) {
     const Recording w = wrap_into_limits(r, limits);
     for (Index f = 0; f < w.num_frames(); ++f) {
       const Configuration q = w.positions.col(f);
@@ -144,12 +139,11 @@ TEST(DeriveJointLimits, TrainingLimitsContainEveryTrainingFrame) {
     }
   }
   EXPECT_TRUE(limits.bounded[dof::kPelvisRotX]);
-  EXPECT_NEAR(limits.upper[dof::kPelvisRotX] - limits.lower[dof::kPelvisRotX],
-              0.04, 1e-12);
+  EXPECT_NEAR(limits.upper[dof::kPelvisRotX] - limits.lower[dof::kPelvisRotX], 0.04, 1e-12);
 }
 
 class LimitsFile : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / "reachcast_io_limits_test";
     fs::remove_all(dir_);
@@ -181,9 +175,8 @@ TEST_F(LimitsFile, JsonRoundTripAndBadFields) {
   EXPECT_EQ(back.margin, 0.02);
 
   std::ifstream in(path);
-  const std::string text((std::istreambuf_iterator<char>(in)),
-                         std::istreambuf_iterator<char>());
-  const auto bad = [&](const std::string &from, const std::string &to) {
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto bad = [&](const std::string& from, const std::string& to) {
     std::string t = text;
     const auto at = t.find(from);
     EXPECT_NE(at, std::string::npos) << from;
@@ -192,26 +185,22 @@ TEST_F(LimitsFile, JsonRoundTripAndBadFields) {
     std::ofstream(p) << t;
     try {
       JointLimits::load(p);
-    } catch (const InputError &e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("(no InputError)");
   };
   const std::string p = (dir_ / "bad.json").string();
   EXPECT_THAT(
-      bad("\"rWristZ\": {\n    \"lower\": ",
-          "\"rWristZ\": {\n    \"lower\": \"abc\", \"x\": "),
+      bad("\"rWristZ\": {\n    \"lower\": ", "\"rWristZ\": {\n    \"lower\": \"abc\", \"x\": "),
       AllOf(HasSubstr(p), HasSubstr("rWristZ.lower"), HasSubstr("abc")));
-  EXPECT_THAT(bad("\"rElbowX\"", "\"rElbowQ\""),
-              AllOf(HasSubstr(p), HasSubstr("rElbowQ")));
+  EXPECT_THAT(bad("\"rElbowX\"", "\"rElbowQ\""), AllOf(HasSubstr(p), HasSubstr("rElbowQ")));
   EXPECT_THAT(bad("\"upper\"", "\"upperr\""),
-              AllOf(HasSubstr(p), HasSubstr("PelvisTransX.upper"),
-                    HasSubstr("missing")));
+              AllOf(HasSubstr(p), HasSubstr("PelvisTransX.upper"), HasSubstr("missing")));
   EXPECT_THAT(bad("{", "["), AllOf(HasSubstr(p), HasSubstr("JSON")));
-  EXPECT_THAT(bad("\"bounded\": false", "\"bounded\": 3"),
-              HasSubstr("PelvisTransX.bounded"));
+  EXPECT_THAT(bad("\"bounded\": false", "\"bounded\": 3"), HasSubstr("PelvisTransX.bounded"));
   EXPECT_THROW(JointLimits::load((dir_ / "none.json").string()), InputError);
 }
 
-} // namespace
-} // namespace reachcast
+}  // namespace
+}  // namespace reachcast

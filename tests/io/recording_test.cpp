@@ -20,44 +20,42 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-const HumanModel &model() {
+const HumanModel& model() {
   static const HumanModel m = HumanModel::load_default();
   return m;
 }
 
 // A fresh temporary folder per test.
 class TempDir {
-public:
+ public:
   TempDir() {
-    const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     path_ = fs::temp_directory_path() /
-            (std::string("reachcast_io_") + info->test_suite_name() + "_" +
-             info->name());
+            (std::string("reachcast_io_") + info->test_suite_name() + "_" + info->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
   ~TempDir() { fs::remove_all(path_); }
-  std::string file(const std::string &name, const std::string &content) const {
+  std::string file(const std::string& name, const std::string& content) const {
     const fs::path p = path_ / name;
     std::ofstream(p, std::ios::binary) << content;
     return p.string();
   }
-  std::string path(const std::string &name = "") const {
-    return (path_ / name).string();
-  }
+  std::string path(const std::string& name = "") const { return (path_ / name).string(); }
 
-private:
+ private:
   fs::path path_;
 };
 
 // One CSV row of 50 fields: dt then 49 configuration values, with optional
 // replaced fields.
-std::string row(double dt, int fields = kRecordingColumns, int bad_field = -1,
-                const std::string &bad = "") {
+std::string row(double dt,
+                int fields = kRecordingColumns,
+                int bad_field = -1,
+                const std::string& bad = "") {
   std::string s;
   for (int c = 0; c < fields; ++c) {
-    if (c > 0)
-      s += ',';
+    if (c > 0) s += ',';
     if (c == bad_field) {
       s += bad;
     } else {
@@ -67,10 +65,10 @@ std::string row(double dt, int fields = kRecordingColumns, int bad_field = -1,
   return s;
 }
 
-std::string error_of(const std::function<void()> &f) {
+std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const InputError &e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "(no InputError)";
@@ -80,54 +78,40 @@ std::string error_of(const std::function<void()> &f) {
 // applies) the field.
 TEST(ReadConfigurationCsv, BadInputNamesFileLineAndField) {
   TempDir dir;
-  const auto read = [](const std::string &p) {
-    return [p] { read_configuration_csv(p); };
-  };
+  const auto read = [](const std::string& p) { return [p] { read_configuration_csv(p); }; };
   std::string p = dir.file("columns.csv", row(0) + "\n" + row(0.01, 49) + "\n");
   EXPECT_THAT(error_of(read(p)),
-              AllOf(HasSubstr(p + ":2:"), HasSubstr("found 49 fields"),
-                    HasSubstr("expected 50")));
-  p = dir.file("text.csv", row(0) + "\n" + row(0.01) + "\n" +
-                               row(0.01, 50, 6, "abc") + "\n");
-  EXPECT_THAT(error_of(read(p)),
-              AllOf(HasSubstr(p + ":3:7:"), HasSubstr("'abc'")));
+              AllOf(HasSubstr(p + ":2:"), HasSubstr("found 49 fields"), HasSubstr("expected 50")));
+  p = dir.file("text.csv", row(0) + "\n" + row(0.01) + "\n" + row(0.01, 50, 6, "abc") + "\n");
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":3:7:"), HasSubstr("'abc'")));
   p = dir.file("nan.csv", row(0) + "\n" + row(0.01, 50, 4, "nan") + "\n");
-  EXPECT_THAT(
-      error_of(read(p)),
-      AllOf(HasSubstr(p + ":2:5:"), HasSubstr("finite"), HasSubstr("'nan'")));
+  EXPECT_THAT(error_of(read(p)),
+              AllOf(HasSubstr(p + ":2:5:"), HasSubstr("finite"), HasSubstr("'nan'")));
   p = dir.file("inf.csv", row(0) + "\n" + row(0.01, 50, 20, "-inf") + "\n");
-  EXPECT_THAT(error_of(read(p)),
-              AllOf(HasSubstr(p + ":2:21:"), HasSubstr("'-inf'")));
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":2:21:"), HasSubstr("'-inf'")));
   p = dir.file("time.csv", row(0) + "\n" + row(0.01) + "\n" + row(0.0) + "\n");
-  EXPECT_THAT(error_of(read(p)),
-              AllOf(HasSubstr(p + ":3:1:"), HasSubstr("time step")));
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":3:1:"), HasSubstr("time step")));
   p = dir.file("negative_time.csv", row(0) + "\n" + row(-0.01) + "\n");
-  EXPECT_THAT(error_of(read(p)),
-              AllOf(HasSubstr(p + ":2:1:"), HasSubstr("positive")));
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":2:1:"), HasSubstr("positive")));
   p = dir.file("empty.csv", "");
-  EXPECT_THAT(error_of(read(p)),
-              AllOf(HasSubstr(p + ":"), HasSubstr("empty file")));
-  p = dir.file("truncated.csv",
-               row(0) + "\n" + row(0.01) + "\n" + row(0.01, 20));
-  EXPECT_THAT(error_of(read(p)),
-              AllOf(HasSubstr(p + ":3:"), HasSubstr("truncated last line"),
-                    HasSubstr("found 20 fields")));
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":"), HasSubstr("empty file")));
+  p = dir.file("truncated.csv", row(0) + "\n" + row(0.01) + "\n" + row(0.01, 20));
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":3:"), HasSubstr("truncated last line"),
+                                       HasSubstr("found 20 fields")));
   p = dir.path("missing.csv");
-  EXPECT_THAT(error_of(read(p)),
-              AllOf(HasSubstr(p + ":"), HasSubstr("cannot open")));
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":"), HasSubstr("cannot open")));
 }
 
 TEST(ReadConfigurationCsv, AcceptsNonZeroFirstStepAndFinalLineWithoutNewline) {
   TempDir dir;
-  const auto p =
-      dir.file("ok.csv", row(0.5) + "\n" + row(0.01) + "\r\n" + row(0.02));
+  const auto p = dir.file("ok.csv", row(0.5) + "\n" + row(0.01) + "\r\n" + row(0.02));
   const Recording r = read_configuration_csv(p);
   ASSERT_EQ(r.num_frames(), 3);
-  EXPECT_EQ(r.time[0], 0.0); // the first row's step is ignored
+  EXPECT_EQ(r.time[0], 0.0);  // the first row's step is ignored
   EXPECT_NEAR(r.time[2], 0.03, 1e-15);
   EXPECT_NEAR(r.report.dt_min, 0.01, 1e-15);
   EXPECT_NEAR(r.report.dt_max, 0.02, 1e-15);
-  EXPECT_DOUBLE_EQ(r.positions(dof::kShoulderY1, 0), 0.17); // column 17
+  EXPECT_DOUBLE_EQ(r.positions(dof::kShoulderY1, 0), 0.17);  // column 17
 }
 
 TEST(RecordingOptions, ValidateNamesField) {
@@ -135,11 +119,11 @@ TEST(RecordingOptions, ValidateNamesField) {
   o.jump_threshold = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   o = {};
-  o.unwrap = false; // repair_euler still true
+  o.unwrap = false;  // repair_euler still true
   try {
     o.validate();
     FAIL();
-  } catch (const std::invalid_argument &e) {
+  } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("repair_euler"));
   }
 }
@@ -150,12 +134,10 @@ Trajectory smooth_trajectory(int n, double dt) {
   t.positions.resize(kNumDof, n);
   RandomStream rng(3);
   Configuration a, b;
-  for (int i = 0; i < kNumDof; ++i)
-    a[i] = 2 * rng.uniform() - 1, b[i] = 2 * rng.uniform() - 1;
-  a[dof::kWristZ] = 3.0; // outside (−π, π] at the end: must survive unwrapping
+  for (int i = 0; i < kNumDof; ++i) a[i] = 2 * rng.uniform() - 1, b[i] = 2 * rng.uniform() - 1;
+  a[dof::kWristZ] = 3.0;  // outside (−π, π] at the end: must survive unwrapping
   for (int k = 0; k < n; ++k) {
-    t.positions.col(k) =
-        model().resting_posture() + a * std::sin(0.02 * k) + 0.1 * b * k / n;
+    t.positions.col(k) = model().resting_posture() + a * std::sin(0.02 * k) + 0.1 * b * k / n;
   }
   return t;
 }
@@ -168,18 +150,16 @@ TEST(WriteConfigurationCsv, RoundTripIsExact) {
   const auto p = dir.path("out.csv");
   write_configuration_csv(p, t);
   EXPECT_TRUE(fs::exists(p));
-  for (const auto &entry : fs::directory_iterator(dir.path())) {
-    EXPECT_EQ(entry.path().filename(), "out.csv")
-        << "temporary file left behind";
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename(), "out.csv") << "temporary file left behind";
   }
   RecordingOptions raw;
   raw.unwrap = raw.repair_euler = false;
-  for (const RecordingOptions &options : {raw, RecordingOptions{}}) {
+  for (const RecordingOptions& options : {raw, RecordingOptions{}}) {
     const Recording r = read_configuration_csv(p, options);
     ASSERT_EQ(r.num_frames(), t.num_waypoints());
     EXPECT_LT((r.positions - t.positions).cwiseAbs().maxCoeff(), 1e-12);
-    for (Index k = 0; k < r.num_frames(); ++k)
-      EXPECT_NEAR(r.time[size_t(k)], k * t.dt, 1e-12);
+    for (Index k = 0; k < r.num_frames(); ++k) EXPECT_NEAR(r.time[size_t(k)], k * t.dt, 1e-12);
     EXPECT_EQ(r.report.repairs(), 0);
   }
   // Random values (not a motion) round-trip bit for bit when read raw.
@@ -198,13 +178,13 @@ TEST(WriteConfigurationCsv, RoundTripIsExact) {
   EXPECT_EQ(rows[2][27], noise.positions(dof::kWristY, 2));
 }
 
-Recording linear_recording(std::vector<double> time, const Configuration &a,
-                           const Configuration &b) {
+Recording linear_recording(std::vector<double> time,
+                           const Configuration& a,
+                           const Configuration& b) {
   Recording r;
   r.path = "linear";
   r.positions.resize(kNumDof, Index(time.size()));
-  for (size_t f = 0; f < time.size(); ++f)
-    r.positions.col(Index(f)) = a + b * time[f];
+  for (size_t f = 0; f < time.size(); ++f) r.positions.col(Index(f)) = a + b * time[f];
   r.time = std::move(time);
   return r;
 }
@@ -214,8 +194,7 @@ Recording linear_recording(std::vector<double> time, const Configuration &a,
 TEST(Resample, LinearMotionStaysLinearAndKeepsEndpoints) {
   RandomStream rng(11);
   std::vector<double> time = {0};
-  for (int f = 1; f < 97; ++f)
-    time.push_back(time.back() + 0.002 + 0.016 * rng.uniform());
+  for (int f = 1; f < 97; ++f) time.push_back(time.back() + 0.002 + 0.016 * rng.uniform());
   Configuration a = Configuration::Random(), b = Configuration::Random();
   const Recording r = linear_recording(time, a, b);
   for (double dt : {0.01, 0.0333, r.duration() / 10}) {
@@ -223,11 +202,9 @@ TEST(Resample, LinearMotionStaysLinearAndKeepsEndpoints) {
     EXPECT_EQ(s.time.front(), 0.0);
     EXPECT_EQ(s.duration(), r.duration());
     EXPECT_LT((s.positions.col(0) - r.positions.col(0)).norm(), 1e-12);
-    EXPECT_LT((s.positions.rightCols(1) - r.positions.rightCols(1)).norm(),
-              1e-12);
+    EXPECT_LT((s.positions.rightCols(1) - r.positions.rightCols(1)).norm(), 1e-12);
     for (size_t k = 0; k < s.time.size(); ++k) {
-      EXPECT_LT((s.positions.col(Index(k)) - (a + b * s.time[k])).norm(),
-                1e-12);
+      EXPECT_LT((s.positions.col(Index(k)) - (a + b * s.time[k])).norm(), 1e-12);
       if (k + 1 < s.time.size()) {
         EXPECT_NEAR(s.time[k], double(k) * dt, 1e-12);
       }
@@ -241,8 +218,7 @@ TEST(Resample, LinearMotionStaysLinearAndKeepsEndpoints) {
   EXPECT_EQ(t.num_waypoints(), 100);
   EXPECT_NEAR(t.duration(), r.duration(), 1e-12);
   for (Index k = 0; k < 100; ++k) {
-    EXPECT_LT((t.positions.col(k) - (a + b * (double(k) * t.dt))).norm(),
-              1e-12);
+    EXPECT_LT((t.positions.col(k) - (a + b * (double(k) * t.dt))).norm(), 1e-12);
   }
   EXPECT_LT((t.positions.col(99) - r.positions.rightCols(1)).norm(), 1e-12);
   EXPECT_THAT(error_of([&] { to_trajectory(linear_recording({0}, a, b), 10); }),
@@ -251,14 +227,11 @@ TEST(Resample, LinearMotionStaysLinearAndKeepsEndpoints) {
 
 std::vector<fs::path> all_recording_files() {
   std::vector<fs::path> files;
-  for (const auto &dir :
-       {testing::tro_training() / "human_one",
-        testing::tro_training() / "human_two",
+  for (const auto& dir :
+       {testing::tro_training() / "human_one", testing::tro_training() / "human_two",
         testing::shared_data() / "icra2015" / "ten_motions_last" / "human_one",
-        testing::shared_data() / "icra2015" / "ten_motions_last" /
-            "human_two"}) {
-    for (const auto &f : testing::csv_files(dir))
-      files.push_back(f);
+        testing::shared_data() / "icra2015" / "ten_motions_last" / "human_two"}) {
+    for (const auto& f : testing::csv_files(dir)) files.push_back(f);
   }
   return files;
 }
@@ -271,15 +244,13 @@ TEST(ReadConfigurationCsv, EverySharedRecordingLoads) {
   Index frames = 0;
   RecordingOptions raw;
   raw.unwrap = raw.repair_euler = false;
-  for (const auto &f : files) {
+  for (const auto& f : files) {
     const Recording r = read_configuration_csv(f.string(), raw);
     const auto rows = testing::read_numbers(f);
     ASSERT_EQ(r.num_frames(), Index(rows.size())) << f;
     for (Index k = 0; k < r.num_frames(); ++k) {
       for (int i = 0; i < kNumDof; ++i) {
-        ASSERT_EQ(r.positions(i, k),
-                  rows[size_t(k)][size_t(dof_csv_columns()[size_t(i)])])
-            << f;
+        ASSERT_EQ(r.positions(i, k), rows[size_t(k)][size_t(dof_csv_columns()[size_t(i)])]) << f;
       }
       if (k > 0) {
         ASSERT_GT(r.time[size_t(k)], r.time[size_t(k) - 1]) << f;
@@ -299,24 +270,19 @@ TEST(EulerRepair, BranchesGiveIdenticalForwardKinematics) {
   RandomStream rng(5);
   for (int trial = 0; trial < 200; ++trial) {
     Configuration q = model().resting_posture();
-    for (int i = 0; i < kNumDof; ++i)
-      q[i] += 2 * (rng.uniform() - 0.5);
+    for (int i = 0; i < kNumDof; ++i) q[i] += 2 * (rng.uniform() - 0.5);
     KinematicsData a, b;
     forward_kinematics(model(), q, &a);
     for (int g = 0; g < kNumEulerGroups; ++g) {
-      const auto &idx = euler_group_dofs(EulerGroup(g));
-      const bool proper =
-          model().joint(idx[0]).axis_index == model().joint(idx[2]).axis_index;
+      const auto& idx = euler_group_dofs(EulerGroup(g));
+      const bool proper = model().joint(idx[0]).axis_index == model().joint(idx[2]).axis_index;
       EXPECT_EQ(proper, g == int(EulerGroup::shoulder));
-      const auto alt =
-          other_euler_branch({q[idx[0]], q[idx[1]], q[idx[2]]}, proper);
+      const auto alt = other_euler_branch({q[idx[0]], q[idx[1]], q[idx[2]]}, proper);
       Configuration p = q;
-      for (int k = 0; k < 3; ++k)
-        p[idx[size_t(k)]] = alt[size_t(k)];
-      EXPECT_GT((p - q).norm(), 1.0); // a genuinely different representation
+      for (int k = 0; k < 3; ++k) p[idx[size_t(k)]] = alt[size_t(k)];
+      EXPECT_GT((p - q).norm(), 1.0);  // a genuinely different representation
       forward_kinematics(model(), p, &b);
-      for (int k = 0; k < kNumPoints; ++k)
-        EXPECT_LT((a.points[k] - b.points[k]).norm(), 1e-12);
+      for (int k = 0; k < kNumPoints; ++k) EXPECT_LT((a.points[k] - b.points[k]).norm(), 1e-12);
       EXPECT_LT((a.hand_rotation - b.hand_rotation).norm(), 1e-12);
     }
   }
@@ -330,18 +296,16 @@ TEST(EulerRepair, KeepsJointCentresOnRealData) {
   unwrap_only.repair_euler = false;
   int repaired_files = 0, switched_files = 0;
   size_t jumps_repaired = 0, jumps_unwrapped = 0;
-  for (const char *who : {"human_one", "human_two"}) {
-    for (const auto &f : testing::csv_files(testing::tro_training() / who)) {
+  for (const char* who : {"human_one", "human_two"}) {
+    for (const auto& f : testing::csv_files(testing::tro_training() / who)) {
       const Recording r = read_configuration_csv(f.string());
       jumps_repaired += r.report.remaining_jumps.size();
-      jumps_unwrapped += read_configuration_csv(f.string(), unwrap_only)
-                             .report.remaining_jumps.size();
-      if (r.report.repairs() == 0)
-        continue;
+      jumps_unwrapped +=
+          read_configuration_csv(f.string(), unwrap_only).report.remaining_jumps.size();
+      if (r.report.repairs() == 0) continue;
       ++repaired_files;
       int switched = 0;
-      for (int c : r.report.branch_switched_frames)
-        switched += c;
+      for (int c : r.report.branch_switched_frames) switched += c;
       switched_files += switched > 0;
       const Recording original = read_configuration_csv(f.string(), raw);
       Matrix points_a, points_b, quat_a, quat_b;
@@ -361,14 +325,12 @@ TEST(EulerRepair, KeepsJointCentresOnRealData) {
 }
 
 TEST(PairFolders, TrainingGives73PairsOfEqualLength) {
-  const auto pairs =
-      pair_folders((testing::tro_training() / "human_one").string(),
-                   (testing::tro_training() / "human_two").string());
+  const auto pairs = pair_folders((testing::tro_training() / "human_one").string(),
+                                  (testing::tro_training() / "human_two").string());
   ASSERT_EQ(pairs.size(), 73u);
   EXPECT_EQ(pairs.front().name, "[0235-0413]_human1_");
-  for (const auto &p : pairs) {
-    EXPECT_EQ(fs::path(p.partner_path).filename().string().substr(0, 11),
-              p.name.substr(0, 11));
+  for (const auto& p : pairs) {
+    EXPECT_EQ(fs::path(p.partner_path).filename().string().substr(0, 11), p.name.substr(0, 11));
   }
   const LoadedPair loaded = load_pair(pairs[3]);
   EXPECT_EQ(loaded.active.num_frames(), loaded.partner.num_frames());
@@ -401,12 +363,11 @@ TEST(PairFolders, BadFoldersNameTheFile) {
   EXPECT_THAT(error_of([&] { pair_folders(dir.path("nowhere"), b); }),
               HasSubstr(dir.path("nowhere")));
   // Frame counts differ: both files named.
-  const auto longer =
-      dir.file("b/[0001-0003]_human2_.csv", body + row(0.01) + "\n");
+  const auto longer = dir.file("b/[0001-0003]_human2_.csv", body + row(0.01) + "\n");
   const auto pairs = pair_folders(a, b);
   EXPECT_THAT(error_of([&] { load_pair(pairs[0]); }),
               AllOf(HasSubstr(pairs[0].active_path), HasSubstr(longer)));
 }
 
-} // namespace
-} // namespace reachcast
+}  // namespace
+}  // namespace reachcast

@@ -48,10 +48,10 @@ RecoveryOptions small_options() {
 
 // KNOWN DEFECT, disabled so that CI measures everything else: this test fails today, and its
 // thresholds come from the property, so they are not loosened. Diagnosis (see docs/results.md,
-// "Ground-truth recovery"): Goal Set STOMP under the true weights stops near its straight-line seed,
-// which passes through the table or the partner, so the synthetic demonstrations are not optimal
-// for the true cost (every IOC sample is cheaper than its demonstration) and the learner cannot
-// recover the true direction. Re-enable when the planner reaches collision-free optima.
+// "Ground-truth recovery"): Goal Set STOMP under the true weights stops near its straight-line
+// seed, which passes through the table or the partner, so the synthetic demonstrations are not
+// optimal for the true cost (every IOC sample is cheaper than its demonstration) and the learner
+// cannot recover the true direction. Re-enable when the planner reaches collision-free optima.
 TEST(RecoveryTest, DISABLED_LearnedWeightsPointToTheTrueOnesAndPredictAsWell) {
   const auto pairs = first_pairs(5);
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());

@@ -11,6 +11,6 @@ namespace reachcast {
 /// the old file or the complete new one. Missing parent folders are created.
 /// @throws InputError naming the path and the system's reason if it cannot be
 /// written.
-void write_file_atomically(const std::string &path, std::string_view content);
+void write_file_atomically(const std::string& path, std::string_view content);
 
-} // namespace reachcast
+}  // namespace reachcast

@@ -27,11 +27,10 @@ struct CsvReadOptions {
 /// The numbers of a CSV file. Blank lines are skipped; spaces, tabs and '\r'
 /// around fields are ignored, so files written on Windows read the same.
 struct CsvTable {
-  std::string source; ///< where the text came from (a path), for messages
-  std::vector<std::string>
-      header;    ///< column names if the file has a header line, else empty
-  Matrix values; ///< rows × columns, every value finite
-  std::vector<int> lines; ///< 1-based line number of each row of `values`
+  std::string source;               ///< where the text came from (a path), for messages
+  std::vector<std::string> header;  ///< column names if the file has a header line, else empty
+  Matrix values;                    ///< rows × columns, every value finite
+  std::vector<int> lines;           ///< 1-based line number of each row of `values`
 
   Index num_rows() const { return values.rows(); }
   Index num_columns() const { return values.cols(); }
@@ -44,19 +43,19 @@ struct CsvTable {
 /// Reads a numeric CSV file.
 /// @throws InputError with one line "path:line:field: found …, expected …" on
 /// the first bad cell, a row of the wrong length, or a file with no rows.
-CsvTable read_csv(const std::string &path, const CsvReadOptions &options = {});
+CsvTable read_csv(const std::string& path, const CsvReadOptions& options = {});
 
 /// Parses CSV text; `source` names it in messages. Same rules as read_csv.
-CsvTable parse_csv(std::string_view text, const std::string &source,
-                   const CsvReadOptions &options = {});
+CsvTable parse_csv(std::string_view text,
+                   const std::string& source,
+                   const CsvReadOptions& options = {});
 
 /// Reads a file of rows of exactly `columns` numbers without header (the
 /// recording formats). `format` names the format in messages, e.g.
 /// "configuration".
 /// @throws InputError for a missing or empty file and as read_csv, including a
 /// truncated last line.
-CsvTable read_numeric_file(const std::string &path, int columns,
-                           std::string_view format);
+CsvTable read_numeric_file(const std::string& path, int columns, std::string_view format);
 
 /// Text of a number that reads back to exactly the same double: fixed notation
 /// with 9 decimals when that is exact, otherwise the shortest exact
@@ -65,10 +64,10 @@ std::string format_number(double value);
 
 /// Appends `values` to `out` as one CSV line (format_number, ',' between, '\n'
 /// at the end).
-void append_csv_row(const Eigen::Ref<const Vector> &values, std::string *out);
+void append_csv_row(const Eigen::Ref<const Vector>& values, std::string* out);
 
 /// Reads a whole text file. @throws InputError naming the path if it cannot be
 /// read.
-std::string read_text_file(const std::string &path);
+std::string read_text_file(const std::string& path);
 
-} // namespace reachcast
+}  // namespace reachcast

@@ -15,10 +15,10 @@ namespace reachcast {
 /// Shoulder, elbow, wrist and hand-marker positions per frame at a fixed rate.
 struct JointCentreRecording {
   std::string path;
-  double rate = 100;        ///< frames per second
-  std::vector<double> time; ///< seconds, time[f] = f / rate
-  Matrix points; ///< 12 × F: rows 0–2 shoulder, 3–5 elbow, 6–8 wrist, 9–11
-                 ///< marker (m)
+  double rate = 100;         ///< frames per second
+  std::vector<double> time;  ///< seconds, time[f] = f / rate
+  Matrix points;             ///< 12 × F: rows 0–2 shoulder, 3–5 elbow, 6–8 wrist, 9–11
+                             ///< marker (m)
 
   Index num_frames() const { return points.cols(); }
   Vector3 shoulder(Index f) const { return points.block<3, 1>(0, f); }
@@ -33,8 +33,7 @@ struct JointCentreRecording {
 /// not in the file.
 /// @throws InputError "file:line:field: ..." as read_configuration_csv, and for
 /// a rate <= 0.
-JointCentreRecording read_joint_centre_csv(const std::string &path,
-                                           double rate = 100);
+JointCentreRecording read_joint_centre_csv(const std::string& path, double rate = 100);
 
 /// How joint centres are turned into configurations.
 struct FitOptions {
@@ -47,11 +46,9 @@ struct FitOptions {
   /// shoulder to the last frame's wrist (the reach); false, or if that
   /// direction is shorter than 1 cm: `yaw`.
   bool estimate_yaw = true;
-  double yaw = 0.0; ///< PelvisRotZ (rad) when not estimated
-  int max_iterations =
-      100; ///< damped Gauss–Newton iterations per frame and stage
-  double tolerance =
-      1e-10; ///< stop when the residual norm is below this (m, or unit vector)
+  double yaw = 0.0;          ///< PelvisRotZ (rad) when not estimated
+  int max_iterations = 100;  ///< damped Gauss–Newton iterations per frame and stage
+  double tolerance = 1e-10;  ///< stop when the residual norm is below this (m, or unit vector)
 
   /// @throws std::invalid_argument naming the field, its value and the
   /// constraint.
@@ -67,8 +64,8 @@ struct FitOptions {
 /// resting posture). Angles the points do not determine (twists) stay near
 /// their warm start. Residual in report.fit.
 /// @throws InputError for an empty recording or a marker on the wrist.
-Recording fit_configurations(const JointCentreRecording &recording,
-                             const HumanModel &model,
-                             const FitOptions &options = {});
+Recording fit_configurations(const JointCentreRecording& recording,
+                             const HumanModel& model,
+                             const FitOptions& options = {});
 
-} // namespace reachcast
+}  // namespace reachcast

@@ -26,38 +26,36 @@ inline constexpr int kNumEulerGroups = 3;
 
 /// The DoFs of an Euler group, in chain order (shoulder Y1-X-Y2, elbow Z-X-Y,
 /// wrist Z-X-Y).
-const std::array<int, 3> &euler_group_dofs(EulerGroup group);
+const std::array<int, 3>& euler_group_dofs(EulerGroup group);
 
 /// The other representation of the same rotation: (a+π, −b, c−π) for a proper
 /// triple (first and last axes equal, e.g. Y-X-Y), (a+π, π−b, c+π) for a
 /// Tait–Bryan triple (e.g. Z-X-Y).
-std::array<double, 3> other_euler_branch(const std::array<double, 3> &angles,
-                                         bool proper);
+std::array<double, 3> other_euler_branch(const std::array<double, 3>& angles, bool proper);
 
 /// A DoF that still changes by more than the jump threshold between two frames.
 struct AngleJump {
-  int dof = 0;     ///< DoF index
-  Index frame = 0; ///< the jump is from frame − 1 to frame
-  double size = 0; ///< |q[frame] − q[frame − 1]| in rad
+  int dof = 0;      ///< DoF index
+  Index frame = 0;  ///< the jump is from frame − 1 to frame
+  double size = 0;  ///< |q[frame] − q[frame − 1]| in rad
 };
 
 /// A joint centre that moves more than the threshold in one frame (a marker
 /// glitch).
 struct PointJump {
-  Index frame = 0; ///< the jump is from frame − 1 to frame
-  double size = 0; ///< metres
+  Index frame = 0;  ///< the jump is from frame − 1 to frame
+  double size = 0;  ///< metres
 };
 
 /// Residual of a joint-centre fit (fit_configurations); all zero for
 /// configuration recordings.
 struct FitResidual {
-  bool fitted = false; ///< true if the configurations come from a fit
-  double elbow_rms = 0, elbow_max = 0; ///< metres
-  double wrist_rms = 0, wrist_max = 0; ///< metres
+  bool fitted = false;                  ///< true if the configurations come from a fit
+  double elbow_rms = 0, elbow_max = 0;  ///< metres
+  double wrist_rms = 0, wrist_max = 0;  ///< metres
   double direction_rms = 0,
-         direction_max = 0; ///< hand-direction angle error, rad
-  int unconverged_frames =
-      0; ///< frames whose Gauss–Newton stopped at the iteration limit
+         direction_max = 0;    ///< hand-direction angle error, rad
+  int unconverged_frames = 0;  ///< frames whose Gauss–Newton stopped at the iteration limit
 };
 
 /// Problems found in a recording and repairs done while reading it.
@@ -85,8 +83,8 @@ struct RecordingReport {
 /// A recording: configurations at (not exactly uniform) times.
 struct Recording {
   std::string path;
-  std::vector<double> time; ///< seconds, time[0] = 0, strictly increasing
-  Matrix positions;         ///< kNumDof × F, column f at time[f]
+  std::vector<double> time;  ///< seconds, time[0] = 0, strictly increasing
+  Matrix positions;          ///< kNumDof × F, column f at time[f]
   RecordingReport report;
 
   Index num_frames() const { return positions.cols(); }
@@ -95,15 +93,14 @@ struct Recording {
 
 /// How a configuration CSV is read.
 struct RecordingOptions {
-  bool unwrap =
-      true; ///< unwrap circular DoFs along time (differences into (−π, π])
-  bool repair_euler = true;    ///< per frame, the Euler branch and 2π shifts
-                               ///< closest to the last frame
-  double jump_threshold = 0.5; ///< rad per frame, reported as a remaining jump
-  double wrist_jump_threshold = 0.03; ///< m per frame, reported as a wrist jump
+  bool unwrap = true;           ///< unwrap circular DoFs along time (differences into (−π, π])
+  bool repair_euler = true;     ///< per frame, the Euler branch and 2π shifts
+                                ///< closest to the last frame
+  double jump_threshold = 0.5;  ///< rad per frame, reported as a remaining jump
+  double wrist_jump_threshold = 0.03;  ///< m per frame, reported as a wrist jump
   /// Model for the circular DoFs and the wrist check; nullptr:
   /// HumanModel::load_default(), once.
-  const HumanModel *model = nullptr;
+  const HumanModel* model = nullptr;
 
   /// @throws std::invalid_argument naming the field, its value and the
   /// constraint.
@@ -119,41 +116,37 @@ struct RecordingOptions {
 /// empty file, a wrong column count, a truncated last line, text or a
 /// non-finite number in a field, or a time step that is not positive after the
 /// first row.
-Recording read_configuration_csv(const std::string &path,
-                                 const RecordingOptions &options = {});
+Recording read_configuration_csv(const std::string& path, const RecordingOptions& options = {});
 
 /// Unwraps and repairs `recording->positions` in place as the options say and
 /// refills its report (keeping report.fit): the step read_configuration_csv
 /// applies after parsing.
-void clean_recording(Recording *recording,
-                     const RecordingOptions &options = {});
+void clean_recording(Recording* recording, const RecordingOptions& options = {});
 
 /// The recording as a Motion (file name, times, positions): the view the
 /// evaluation scores.
-Motion to_motion(const Recording &recording);
+Motion to_motion(const Recording& recording);
 
 /// Linear interpolation at times 0, dt, 2dt, … below the duration, then the
 /// last frame's time: the final step is shorter than dt unless the duration is
 /// a multiple of dt (within 1e-9 s), so the duration and the final
 /// configuration are kept. The report is copied, dt statistics recomputed.
-Recording resample(const Recording &recording, double dt);
+Recording resample(const Recording& recording, double dt);
 
 /// `num_waypoints` (≥ 2) waypoints uniformly over the duration, dt = duration /
 /// (N − 1), by linear interpolation; the last waypoint is the last frame.
 /// @throws InputError for fewer than 2 frames.
-Trajectory to_trajectory(const Recording &recording, int num_waypoints);
+Trajectory to_trajectory(const Recording& recording, int num_waypoints);
 
 /// Writes the 50-column format: dt column (0 on the first row), the 23 DoFs in
 /// their columns, all other columns 0; numbers with %.17g so that doubles read
 /// back exactly. Written atomically.
 /// @throws InputError if a value is not finite or the file cannot be written.
-void write_configuration_csv(const std::string &path,
-                             const Trajectory &trajectory);
+void write_configuration_csv(const std::string& path, const Trajectory& trajectory);
 
 /// An active recording and the partner's recording of the same time window.
 struct RecordingPair {
-  std::string
-      name; ///< active file name without .csv, e.g. "[0235-0413]_human1_"
+  std::string name;  ///< active file name without .csv, e.g. "[0235-0413]_human1_"
   std::string active_path, partner_path;
 };
 
@@ -162,8 +155,8 @@ struct RecordingPair {
 /// @throws InputError naming the folder or file for a missing folder, a folder
 /// without .csv file, a .csv file without the prefix, two files with the same
 /// prefix, or a file without a partner.
-std::vector<RecordingPair> pair_folders(const std::string &active_dir,
-                                        const std::string &partner_dir);
+std::vector<RecordingPair> pair_folders(const std::string& active_dir,
+                                        const std::string& partner_dir);
 
 /// Both recordings of a pair.
 struct LoadedPair {
@@ -173,8 +166,7 @@ struct LoadedPair {
 
 /// Reads both files of a pair. @throws InputError naming both files if their
 /// frame counts differ.
-LoadedPair load_pair(const RecordingPair &pair,
-                     const RecordingOptions &options = {});
+LoadedPair load_pair(const RecordingPair& pair, const RecordingOptions& options = {});
 
 /// Limits covering every frame of `recordings`: per DoF [min − m, max + m] with
 /// m = max(margin, relative_margin · (max − min)). Circular DoFs use the
@@ -185,15 +177,15 @@ LoadedPair load_pair(const RecordingPair &pair,
 /// (PelvisRotX/Y) get ±margin.
 /// @throws InputError if there is no frame; std::invalid_argument for a
 /// negative margin.
-JointLimits derive_joint_limits(const std::vector<Recording> &recordings,
-                                const HumanModel &model, double margin = 0.02,
+JointLimits derive_joint_limits(const std::vector<Recording>& recordings,
+                                const HumanModel& model,
+                                double margin = 0.02,
                                 double relative_margin = 0.05);
 
 /// The recording with each circular DoF shifted by one 2πk for all frames so
 /// that its first frame lies in [c − π, c + π), c the middle of its limits: for
 /// a first frame inside the limits this is the lift in [lower, lower + 2π), and
 /// one just outside stays next to them.
-Recording wrap_into_limits(const Recording &recording,
-                           const JointLimits &limits);
+Recording wrap_into_limits(const Recording& recording, const JointLimits& limits);
 
-} // namespace reachcast
+}  // namespace reachcast

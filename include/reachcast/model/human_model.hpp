@@ -43,8 +43,8 @@ struct Joint {
   Vector3 origin_translation = Vector3::Zero();
   Matrix3 origin_rotation = Matrix3::Identity();
   bool origin_has_rotation = false;
-  int axis_index = 0;    ///< 0, 1, 2 for x, y, z
-  double axis_sign = 1;  ///< +1 or −1
+  int axis_index = 0;     ///< 0, 1, 2 for x, y, z
+  double axis_sign = 1;   ///< +1 or −1
   bool circular = false;  ///< angle defined modulo 2π (every revolute DoF)
 };
 

@@ -23,17 +23,15 @@ struct DofFlags : std::array<bool, kNumDof> {
 struct JointLimits {
   Configuration lower = Configuration::Zero();
   Configuration upper = Configuration::Zero();
-  DofFlags bounded{};  ///< false: no limit on this DoF
-  DofFlags circular{}; ///< the limits are an arc of the circle (revolute DoFs)
-  std::string
-      source; ///< where the limits come from (e.g. the training folders)
-  double margin =
-      0.0; ///< absolute margin added around the data (informational)
+  DofFlags bounded{};   ///< false: no limit on this DoF
+  DofFlags circular{};  ///< the limits are an arc of the circle (revolute DoFs)
+  std::string source;   ///< where the limits come from (e.g. the training folders)
+  double margin = 0.0;  ///< absolute margin added around the data (informational)
 
   /// True if every bounded DoF lies in [lower − tol, upper + tol].
-  bool contains(const Configuration &q, double tol = 0.0) const;
+  bool contains(const Configuration& q, double tol = 0.0) const;
   /// q with every bounded DoF clamped into [lower, upper].
-  Configuration clamp(const Configuration &q) const;
+  Configuration clamp(const Configuration& q) const;
   /// upper − lower per DoF (2π for unbounded DoFs).
   Configuration range() const;
   /// Same as range().
@@ -46,18 +44,17 @@ struct JointLimits {
   /// Parses the JSON of to_json() (the layout load reads).
   /// @param origin names the file or field in messages.
   /// @throws InputError naming origin and the field.
-  static JointLimits from_json(const std::string &text,
-                               const std::string &origin);
+  static JointLimits from_json(const std::string& text, const std::string& origin);
 
   /// Writes to_json() and a newline, atomically.
-  void save(const std::string &path) const;
+  void save(const std::string& path) const;
   /// Reads the JSON written by save ("bounded" defaults to true, "circular" to
   /// false).
   /// @throws InputError naming the file and the field.
-  static JointLimits load(const std::string &path);
+  static JointLimits load(const std::string& path);
 };
 
 /// `angle` shifted by 2πk into [lower, lower + 2π).
 double wrap_into(double angle, double lower);
 
-} // namespace reachcast
+}  // namespace reachcast

@@ -27,12 +27,15 @@ struct KinematicsData {
 void forward_kinematics(const HumanModel& model, const Configuration& q, KinematicsData* data);
 
 /// Position Jacobian (3 × 23) of the palm point, from data filled by forward_kinematics.
-void palm_jacobian(const HumanModel& model, const KinematicsData& data,
+void palm_jacobian(const HumanModel& model,
+                   const KinematicsData& data,
                    Eigen::Matrix<double, 3, kNumDof>* jacobian);
 
 /// Joint centres of a whole trajectory: `points` becomes (3·kNumPoints) × N, rows 3k..3k+2 being
 /// point k; `palm_orientations` (optional) becomes 4 × N as (w, x, y, z) with w ≥ 0.
-void forward_kinematics_batch(const HumanModel& model, const Eigen::Ref<const Matrix>& positions,
-                              Matrix* points, Matrix* palm_orientations = nullptr);
+void forward_kinematics_batch(const HumanModel& model,
+                              const Eigen::Ref<const Matrix>& positions,
+                              Matrix* points,
+                              Matrix* palm_orientations = nullptr);
 
 }  // namespace reachcast

@@ -18,18 +18,42 @@ inline void fast_sincos(double x, double* sin_out, double* cos_out) {
   const double q = (x * kTwoOverPi + kRound) - kRound;
   const double r = (x - q * kPio2Hi) - q * kPio2Lo;
   const double z = r * r;
-  const double s = r + r * z * (((((1.58962301576546568060e-10 * z - 2.50507477628578072866e-8) * z +
-                                   2.75573136213857245213e-6) * z - 1.98412698295895385996e-4) * z +
-                                 8.33333333332211858878e-3) * z - 1.66666666666666307295e-1);
+  const double s = r + r * z *
+                           (((((1.58962301576546568060e-10 * z - 2.50507477628578072866e-8) * z +
+                               2.75573136213857245213e-6) *
+                                  z -
+                              1.98412698295895385996e-4) *
+                                 z +
+                             8.33333333332211858878e-3) *
+                                z -
+                            1.66666666666666307295e-1);
   const double c = 1.0 - 0.5 * z +
-                   z * z * (((((-1.13585365213876817300e-11 * z + 2.08757008419747316778e-9) * z -
-                               2.75573141792967388112e-7) * z + 2.48015872888517045348e-5) * z -
-                             1.38888888888730564116e-3) * z + 4.16666666666665929218e-2);
+                   z * z *
+                       (((((-1.13585365213876817300e-11 * z + 2.08757008419747316778e-9) * z -
+                           2.75573141792967388112e-7) *
+                              z +
+                          2.48015872888517045348e-5) *
+                             z -
+                         1.38888888888730564116e-3) *
+                            z +
+                        4.16666666666665929218e-2);
   switch (static_cast<std::int64_t>(q) & 3) {
-    case 0: *sin_out = s; *cos_out = c; break;
-    case 1: *sin_out = c; *cos_out = -s; break;
-    case 2: *sin_out = -s; *cos_out = -c; break;
-    default: *sin_out = -c; *cos_out = s; break;
+    case 0:
+      *sin_out = s;
+      *cos_out = c;
+      break;
+    case 1:
+      *sin_out = c;
+      *cos_out = -s;
+      break;
+    case 2:
+      *sin_out = -s;
+      *cos_out = -c;
+      break;
+    default:
+      *sin_out = -c;
+      *cos_out = s;
+      break;
   }
 }
 
