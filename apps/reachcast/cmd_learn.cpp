@@ -56,24 +56,9 @@ void add_learn(CLI::App& app) {
 
     const HumanModel model = HumanModel::load_default();
     const Scene scene = Scene::load(args->scene);
-    const auto pairs = pair_folders(args->recordings, args->partners);
-    RecordingOptions reading;
-    reading.model = &model;
     std::vector<LoadedPair> loaded;
-    loaded.reserve(pairs.size());
-    for (const auto& p : pairs) loaded.push_back(load_pair(p, reading));
-
-    JointLimits limits;
-    if (!args->limits.empty()) {
-      limits = JointLimits::load(args->limits);
-    } else {
-      // The predicted person's training recordings, never the partner's or test data.
-      std::vector<Recording> active;
-      active.reserve(loaded.size());
-      for (const auto& p : loaded) active.push_back(p.active);
-      limits = derive_joint_limits(active, model);
-      limits.source = "derived from " + args->recordings;
-    }
+    const JointLimits limits =
+        load_training(args->recordings, args->partners, args->limits, model, &loaded);
 
     const LearnResult result = learn_from_loaded_pairs(loaded, &scene, limits, model, options);
     for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";

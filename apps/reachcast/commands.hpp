@@ -3,8 +3,11 @@
 // library; errors travel as exceptions to main, which prints one line and sets the exit code.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "reachcast/io/recording.hpp"
 
 namespace reachcast::cli {
 
@@ -26,6 +29,15 @@ void add_predict(CLI::App& app);
 void add_learn(CLI::App& app);
 void add_recovery(CLI::App& app);
 void add_experiment(CLI::App& app);
+
+/// Reads the pairs of two folders (paired by frame-range prefix) into `loaded` and returns the
+/// joint limits: from `limits_path` if given, else derived from the predicted person's recordings
+/// of these folders (training data only, never the partner's or test data).
+JointLimits load_training(const std::string& recordings,
+                          const std::string& partners,
+                          const std::string& limits_path,
+                          const HumanModel& model,
+                          std::vector<LoadedPair>* loaded);
 
 /// The embedded data folder (data/ in the source tree), for defaults.
 std::string embedded_data_dir();
