@@ -7,14 +7,29 @@
 namespace reachcast {
 namespace {
 
+template <int A, int B>
+inline void mix_columns(Matrix3& r, double s, double c) {
+  const Vector3 ca = r.col(A), cb = r.col(B);
+  r.col(A) = c * ca + s * cb;
+  r.col(B) = c * cb - s * ca;
+}
+
 // R ← R · Rot_axis(angle) for a principal axis, by mixing two columns (no full 3×3 product).
+// The column indices are compile-time constants per axis, so the columns stay in registers.
 inline void rotate_about_axis(Matrix3& r, int axis, double angle) {
   double s, c;
   detail::fast_sincos(angle, &s, &c);
-  const int a = (axis + 1) % 3, b = (axis + 2) % 3;  // x: (y, z); y: (z, x); z: (x, y)
-  const Vector3 ca = r.col(a), cb = r.col(b);
-  r.col(a) = c * ca + s * cb;
-  r.col(b) = c * cb - s * ca;
+  switch (axis) {  // x: (y, z); y: (z, x); z: (x, y)
+    case 0:
+      mix_columns<1, 2>(r, s, c);
+      break;
+    case 1:
+      mix_columns<2, 0>(r, s, c);
+      break;
+    default:
+      mix_columns<0, 1>(r, s, c);
+      break;
+  }
 }
 
 }  // namespace
@@ -53,7 +68,8 @@ void forward_kinematics(const HumanModel& model, const Configuration& q, Kinemat
   pts[int(Point::palm)] = p + r * model.palm_offset();
 }
 
-void palm_jacobian(const HumanModel& model, const KinematicsData& data,
+void palm_jacobian(const HumanModel& model,
+                   const KinematicsData& data,
                    Eigen::Matrix<double, 3, kNumDof>* jacobian) {
   const Vector3& palm = data.point(Point::palm);
   const auto& joints = model.joints();
@@ -68,8 +84,10 @@ void palm_jacobian(const HumanModel& model, const KinematicsData& data,
   }
 }
 
-void forward_kinematics_batch(const HumanModel& model, const Eigen::Ref<const Matrix>& positions,
-                              Matrix* points, Matrix* palm_orientations) {
+void forward_kinematics_batch(const HumanModel& model,
+                              const Eigen::Ref<const Matrix>& positions,
+                              Matrix* points,
+                              Matrix* palm_orientations) {
   const Index n = positions.cols();
   points->resize(3 * kNumPoints, n);
   if (palm_orientations) palm_orientations->resize(4, n);

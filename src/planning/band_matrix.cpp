@@ -19,10 +19,13 @@ Matrix BandMatrix::dense() const {
 
 void BandMatrix::multiply(const double* x, double* y) const {
   const int n = size();
-  for (int i = 0; i < n; ++i) y[i] = lower(0, i) * x[i];
+  const Index stride = lower.rows();
+  const double* data = lower.data();
+  for (int i = 0; i < n; ++i) y[i] = data[Index(i) * stride] * x[i];
   for (int j = 0; j < n; ++j) {
+    const double* col = data + Index(j) * stride;
     for (int k = 1; k <= bandwidth && j + k < n; ++k) {
-      const double a = lower(k, j);
+      const double a = col[k];
       y[j + k] += a * x[j];
       y[j] += a * x[j + k];
     }
@@ -43,19 +46,32 @@ void band_cholesky_solve(const BandMatrix& factor, double* x) {
   band_cholesky_solve(Eigen::Ref<const Matrix>(factor.lower), x);
 }
 
-bool band_cholesky(Eigen::Ref<Matrix> l) {
+bool band_cholesky(Eigen::Ref<Matrix> l) { return band_cholesky_from(l, 0); }
+
+// The factorisation and the solves index the band storage through a raw column pointer (L(j + k,
+// j) = col_j[k]): through Eigen::Ref each access recomputed the strided address, which made the
+// solves several times slower than their arithmetic. The operations and their order are those of
+// the textbook loops, so the results are unchanged.
+bool band_cholesky_from(Eigen::Ref<Matrix> l, int first_column) {
   const int n = int(l.cols()), b = int(l.rows()) - 1;
-  for (int j = 0; j < n; ++j) {
+  const Index stride = l.outerStride();
+  double* data = l.data();
+  auto at = [&](int k, int j) -> double& { return data[Index(j) * stride + k]; };
+  for (int j = std::max(first_column, 0); j < n; ++j) {
     // Column j of L: subtract the contributions of the previous b columns.
-    double d = l(0, j);
-    for (int k = std::max(0, j - b); k < j; ++k) d -= l(j - k, k) * l(j - k, k);
+    double* col_j = data + Index(j) * stride;
+    double d = col_j[0];
+    for (int k = std::max(0, j - b); k < j; ++k) d -= at(j - k, k) * at(j - k, k);
     if (!(d > 0.0)) return false;
     d = std::sqrt(d);
-    l(0, j) = d;
+    col_j[0] = d;
     for (int i = j + 1; i <= std::min(n - 1, j + b); ++i) {
-      double s = l(i - j, j);
-      for (int k = std::max(0, i - b); k < j; ++k) s -= l(i - k, k) * l(j - k, k);
-      l(i - j, j) = s / d;
+      double s = col_j[i - j];
+      for (int k = std::max(0, i - b); k < j; ++k) {
+        const double* col_k = data + Index(k) * stride;
+        s -= col_k[i - k] * col_k[j - k];
+      }
+      col_j[i - j] = s / d;
     }
   }
   return true;
@@ -63,15 +79,18 @@ bool band_cholesky(Eigen::Ref<Matrix> l) {
 
 void band_cholesky_solve(const Eigen::Ref<const Matrix>& l, double* x) {
   const int n = int(l.cols()), b = int(l.rows()) - 1;
+  const Index stride = l.outerStride();
+  const double* data = l.data();
   for (int i = 0; i < n; ++i) {  // L y = x
     double s = x[i];
-    for (int k = std::max(0, i - b); k < i; ++k) s -= l(i - k, k) * x[k];
-    x[i] = s / l(0, i);
+    for (int k = std::max(0, i - b); k < i; ++k) s -= data[Index(k) * stride + (i - k)] * x[k];
+    x[i] = s / data[Index(i) * stride];
   }
   for (int i = n - 1; i >= 0; --i) {  // Lᵀ z = y
+    const double* col_i = data + Index(i) * stride;
     double s = x[i];
-    for (int k = i + 1; k <= std::min(n - 1, i + b); ++k) s -= l(k - i, i) * x[k];
-    x[i] = s / l(0, i);
+    for (int k = i + 1; k <= std::min(n - 1, i + b); ++k) s -= col_i[k - i] * x[k];
+    x[i] = s / col_i[0];
   }
 }
 

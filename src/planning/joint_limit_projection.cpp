@@ -114,23 +114,44 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
 
   // Newton step on the free variables with the others held: A_FF p_F = −g_F. Returns the number
   // of free variables (p in ws->step, compact), or −1 if A_FF is not positive definite.
+  //
+  // Successive steps change the free set by one variable, and column c of A_FF depends only on
+  // the free variables c … c + b: the factor's columns before the first changed free position
+  // minus b are those of the previous step (band_cholesky_from), so only the rest is rebuilt.
+  // `factored` is the free-variable count of the factor in ws->reduced (−1: none).
+  int factored = -1;
+  // The gradient is recomputed only when x changed since the last evaluation.
+  bool gradient_current = false;
+  auto update_gradient = [&]() {
+    if (!gradient_current) gradient(a, x.data(), t, diff, g);
+    gradient_current = true;
+  };
   auto subspace_step = [&]() {
     ++result.iterations;
-    gradient(a, x.data(), t, diff, g);
-    int nf = 0;
+    update_gradient();
+    int nf = 0, first_changed = -1;
+    int* f = ws->free_index.data();
     for (int i = 0; i < n; ++i) {
-      if (state[i] == kFree) ws->free_index[nf++] = i;
+      if (state[i] != kFree) continue;
+      if (first_changed < 0 && (nf >= factored || f[nf] != i)) first_changed = nf;
+      f[nf++] = i;
     }
-    if (nf == 0) return 0;
-    const int* f = ws->free_index.data();
+    if (first_changed < 0) first_changed = nf;  // same free set, or a prefix of the old one
+    if (nf == 0) {
+      factored = -1;
+      return 0;
+    }
     auto reduced = ws->reduced.leftCols(nf);
-    for (int c = 0; c < nf; ++c) {
+    const int first = factored < 0 ? 0 : std::max(0, first_changed - b);
+    for (int c = first; c < nf; ++c) {
       for (int k = 0; k <= b; ++k) {
         reduced(k, c) = (c + k < nf && f[c + k] - f[c] <= b) ? a(f[c + k], f[c]) : 0.0;
       }
-      p[c] = -g[f[c]];
     }
-    if (!band_cholesky(reduced)) return -1;
+    for (int c = 0; c < nf; ++c) p[c] = -g[f[c]];
+    factored = -1;
+    if (!band_cholesky_from(reduced, first)) return -1;
+    factored = nf;
     band_cholesky_solve(reduced, p);
     return nf;
   };
@@ -153,7 +174,8 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
       return result;
     }
     for (int c = 0; c < nf; ++c) x[ws->free_index[c]] += p[c];
-    gradient(a, x.data(), t, diff, g);
+    gradient_current = false;
+    update_gradient();
     // Release the held variable with the most negative multiplier, if any.
     double worst = -multiplier_tol;
     int release = -1;
@@ -179,12 +201,14 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
     }
     state[hold] = x[hold] < lower[hold] ? kAtLower : kAtUpper;
     x[hold] = state[hold] == kAtLower ? lower[hold] : upper[hold];
+    gradient_current = false;
   }
 
   // Phase 2 (fallback, finite): primal active set from the clamped iterate, every iterate
   // feasible: step to the subspace minimiser or to the first bound in the way; at a subspace
   // minimiser release the bound with the most negative multiplier.
   if (!solved) {
+    gradient_current = false;
     for (int i = 0; i < n; ++i) {
       if (state[i] != kFree) continue;
       if (x[i] <= lower[i])
@@ -218,6 +242,7 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
         }
       }
       alpha = std::max(alpha, 0.0);
+      gradient_current = false;
       for (int c = 0; c < nf; ++c) {
         const int i = f[c];
         x[i] = std::clamp(x[i] + alpha * p[c], lower[i], upper[i]);
@@ -228,7 +253,7 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
         continue;
       }
     }
-    gradient(a, x.data(), t, diff, g);
+    update_gradient();
     double worst = -multiplier_tol;
     int release = -1;
     for (int i = 0; i < n; ++i) {

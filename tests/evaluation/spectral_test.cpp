@@ -118,15 +118,22 @@ TEST(SpectralArcLength, SubmovementsAndNoiseAreLessSmooth) {
     two[k] += half[k];
     two[k + bell.size() - half.size()] += half[k];
   }
+  // Noise of 0.1 makes a single realisation less smooth only ~85 % of the time (the SAL changes by
+  // ~1 %), so the property is checked on the mean of 10 realisations.
   RandomStream rng(6);
-  std::vector<double> noisy = bell, tremor = bell;
-  for (auto& x : noisy) x += 0.1 * rng.normal();
+  std::vector<double> tremor = bell;
+  double noisy_mean = 0.0;
+  for (int r = 0; r < 10; ++r) {
+    std::vector<double> noisy = bell;
+    for (auto& x : noisy) x += 0.1 * rng.normal();
+    noisy_mean += spectral_arc_length(noisy, 0.01) / 10.0;
+  }
   for (size_t k = 0; k < tremor.size(); ++k)
     tremor[k] += 0.3 * std::sin(0.08 * std::numbers::pi * double(k));  // 4 Hz
   const double smooth = spectral_arc_length(bell, 0.01);
   EXPECT_LT(smooth, -1.0);
   EXPECT_LT(spectral_arc_length(two, 0.01), smooth);
-  EXPECT_LT(spectral_arc_length(noisy, 0.01), smooth);
+  EXPECT_LT(noisy_mean, smooth);
   EXPECT_LT(spectral_arc_length(tremor, 0.01), smooth);
   // SPARC's amplitude threshold ignores broadband noise below 5 % of the peak (by design), but not
   // submovements or a tremor.

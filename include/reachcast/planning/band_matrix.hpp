@@ -42,6 +42,10 @@ void band_cholesky_solve(const BandMatrix& factor, double* x);
 /// The same on raw band storage (bandwidth = rows − 1, size = cols), e.g. the leading columns of
 /// a preallocated workspace.
 bool band_cholesky(Eigen::Ref<Matrix> lower);
+/// band_cholesky resumed at `first_column`: columns before it must already hold the factor of
+/// the same leading columns (a factor's column j depends only on columns 0 … j of the matrix),
+/// so re-factorising a matrix whose first columns did not change gives bit-identical results.
+bool band_cholesky_from(Eigen::Ref<Matrix> lower, int first_column);
 void band_cholesky_solve(const Eigen::Ref<const Matrix>& lower, double* x);
 
 }  // namespace reachcast
