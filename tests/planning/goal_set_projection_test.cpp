@@ -13,13 +13,8 @@ namespace reachcast {
 namespace {
 
 using testing::load_reach;
+using testing::palm;
 using testing::training_limits;
-
-Vector3 palm(const HumanModel& model, const Configuration& q) {
-  KinematicsData fk;
-  forward_kinematics(model, q, &fk);
-  return fk.point(Point::palm);
-}
 
 // Per-DoF noise scale of STOMP (0.0015 · range / 6), times `factor`.
 Vector noise_scale(const JointLimits& limits, double factor) {

@@ -12,13 +12,8 @@ namespace reachcast {
 namespace {
 
 using testing::load_reach;
+using testing::palm;
 using testing::training_limits;
-
-Vector3 palm(const HumanModel& model, const Configuration& q) {
-  KinematicsData fk;
-  forward_kinematics(model, q, &fk);
-  return fk.point(Point::palm);
-}
 
 // Every recorded goal is reached from its recorded start when the pelvis translations may move;
 // with the default mask (pelvis held) IK either reaches the goal or stops because movable DoFs sit

@@ -32,6 +32,13 @@ inline const JointLimits& training_limits(const HumanModel& model) {
   return limits;
 }
 
+/// Palm position of configuration q.
+inline Vector3 palm(const HumanModel& model, const Configuration& q) {
+  KinematicsData fk;
+  forward_kinematics(model, q, &fk);
+  return fk.point(Point::palm);
+}
+
 /// A recorded reach in the limits' 2π lift: start, end, the palm at the end, the duration.
 struct Reach {
   Matrix motion;
@@ -49,9 +56,7 @@ inline Reach load_reach(const HumanModel& model, const std::filesystem::path& fi
   r.motion = recording.positions;
   r.start = r.motion.col(0);
   r.end = r.motion.col(r.motion.cols() - 1);
-  KinematicsData fk;
-  forward_kinematics(model, r.end, &fk);
-  r.goal = fk.point(Point::palm);
+  r.goal = palm(model, r.end);
   r.duration = recording.duration();
   return r;
 }

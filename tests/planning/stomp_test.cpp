@@ -13,13 +13,8 @@ namespace reachcast {
 namespace {
 
 using testing::load_reach;
+using testing::palm;
 using testing::training_limits;
-
-Vector3 palm(const HumanModel& model, const Configuration& q) {
-  KinematicsData fk;
-  forward_kinematics(model, q, &fk);
-  return fk.point(Point::palm);
-}
 
 JointLimits box_limits(double half_width) {
   JointLimits limits;
