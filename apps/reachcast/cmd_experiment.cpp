@@ -12,6 +12,7 @@ namespace {
 struct CommonArgs {
   std::string scene, output;
   std::vector<std::string> methods = default_methods();
+  std::string seed_timing = "minimum-jerk";
   ExperimentOptions options;
   bool no_replan_rows = false;
 };
@@ -38,6 +39,9 @@ void add_common(CLI::App* cmd, CommonArgs* args) {
                   "Iterations of the re-plans after the first (0 = --iterations)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
+  cmd->add_option("--seed-timing", args->seed_timing,
+                  "Timing of the STOMP seed's line: minimum-jerk or uniform (the original's)")
+      ->capture_default_str();
   cmd->add_flag("--no-replan-rows", args->no_replan_rows,
                 "Only single-plan rows (skips the cut weights and all re-planning)");
   cmd->add_option("--methods", args->methods,
@@ -49,6 +53,12 @@ void add_common(CLI::App* cmd, CommonArgs* args) {
         for (const auto& m : default_methods()) list += (list.empty() ? "" : ",") + m;
         return list;
       }());
+  cmd->add_option("--weights-noreplan", args->options.weights_noreplan,
+                  "Weights JSON for the single-plan ioc rows instead of learning them")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--weights-replan", args->options.weights_replan,
+                  "Weights JSON for the re-planning ioc rows instead of learning them")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--force", args->options.force, "Overwrite an existing output folder");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
 }
@@ -57,6 +67,7 @@ ExperimentOptions finish(const CommonArgs& args) {
   ExperimentOptions o = args.options;
   o.methods = args.methods;
   o.replan_rows = !args.no_replan_rows;
+  o.seed_timing = parse_seed_timing(args.seed_timing);
   o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
   o.validate();  // bad text is exit 2 before any work
   return o;

@@ -15,6 +15,7 @@ void add_predict(CLI::App& app) {
       "Predict a recorded reach from its first frame to its final palm position over its duration");
   struct Args {
     std::string recording, partner, scene, preset, weights, limits, output;
+    std::string seed_timing = "minimum-jerk";
     std::uint64_t seed = 1;
     int threads = 0;
     bool replan = false;
@@ -34,6 +35,9 @@ void add_predict(CLI::App& app) {
                   "Joint limits JSON (default: the weights file's, else the shipped T-RO limits)");
   cmd->add_option("--seed", args->seed, "Seed of the stochastic optimiser")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--seed-timing", args->seed_timing,
+                  "Timing of the seed's line: minimum-jerk or uniform (the original's)")
+      ->capture_default_str();
   cmd->add_flag("--replan", args->replan,
                 "Re-plan every 0.1 s with the partner following its recording");
   cmd->add_option("-o,--output", args->output, "Predicted motion (50-column CSV)")->required();
@@ -67,6 +71,7 @@ void add_predict(CLI::App& app) {
     StompOptions options;
     options.seed = args->seed;
     options.num_threads = args->threads;
+    options.seed_timing = parse_seed_timing(args->seed_timing);
     const GoalSetStomp stomp(model, options);
     ReplanOptions replan;
     replan.replan = args->replan;

@@ -127,11 +127,6 @@ void MinJerkOptions::validate() const {
                  "MinJerkOptions::movable has no DoF. Violated constraint: at least one DoF moves");
 }
 
-double min_jerk_timing(double tau) {
-  const double t = std::clamp(tau, 0.0, 1.0);
-  return t * t * t * (10.0 + t * (-15.0 + 6.0 * t));
-}
-
 Matrix min_jerk_palm_path(const Vector3& from, const Vector3& to, int num_waypoints) {
   check_input(num_waypoints >= 2, "min_jerk_palm_path(): num_waypoints = ", num_waypoints,
               ", expected at least 2");

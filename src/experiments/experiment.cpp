@@ -278,6 +278,15 @@ ExperimentResult run_experiment(const ExperimentInput& input,
   std::optional<CostSpec> ioc_single, ioc_replan;
   std::string ioc_single_status = "ok", ioc_replan_status = "ok";
   auto learn = [&](bool cut, const std::string& file, std::string* status) {
+    const std::string& given = cut ? options.weights_replan : options.weights_noreplan;
+    if (!given.empty()) {
+      FeatureWeights weights = load_weights(given);
+      save_weights(weights, (out / file).string());
+      result.learning.push_back(std::string(cut ? "re-planning" : "single-plan") +
+                                " weights read from " + given + " -> " + file);
+      say(result.learning.back());
+      return cost_from_weights(weights);
+    }
     LearnOptions lo;
     lo.demos.cut = cut;
     lo.sampler.samples = options.samples;
@@ -342,6 +351,7 @@ ExperimentResult run_experiment(const ExperimentInput& input,
 
   StompOptions so;
   so.max_iterations = options.max_iterations;
+  so.seed_timing = options.seed_timing;
   so.num_threads = 1;  // the rows are the parallel work
   so.seed = options.seed;
   const GoalSetStomp stomp(model, so);
@@ -535,7 +545,8 @@ ExperimentResult run_experiment(const ExperimentInput& input,
           std::to_string(options.learn_seed) + ", regulariser " + options.regularizer,
       "STOMP iterations: " + std::to_string(options.max_iterations) + ", re-plan iterations: " +
           (options.replan_iterations > 0 ? std::to_string(options.replan_iterations)
-                                         : std::string("same")),
+                                         : std::string("same")) +
+          ", seed timing: " + to_string(options.seed_timing),
       std::string("re-planning rows: ") + (options.replan_rows ? "yes" : "no"),
       "methods: " + method_list,
   };

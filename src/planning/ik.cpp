@@ -167,10 +167,16 @@ IkResult solve_ik(const HumanModel& model,
   return result;
 }
 
+double min_jerk_timing(double tau) {
+  const double t = std::clamp(tau, 0.0, 1.0);
+  return t * t * t * (10.0 + t * (-15.0 + 6.0 * t));
+}
+
 Trajectory straight_line(const Configuration& start,
                          const Configuration& end,
                          int num_waypoints,
-                         double duration) {
+                         double duration,
+                         bool minimum_jerk_timing) {
   check_input(num_waypoints >= 2, "straight_line(): num_waypoints = ", num_waypoints,
               ", expected at least 2");
   check_input(std::isfinite(duration) && duration > 0, "straight_line(): duration = ", duration,
@@ -181,7 +187,8 @@ Trajectory straight_line(const Configuration& start,
   t.dt = duration / double(num_waypoints - 1);
   t.positions.resize(kNumDof, num_waypoints);
   for (int i = 0; i < num_waypoints; ++i) {
-    const double s = double(i) / double(num_waypoints - 1);
+    const double tau = double(i) / double(num_waypoints - 1);
+    const double s = minimum_jerk_timing ? min_jerk_timing(tau) : tau;
     t.positions.col(i) = (1.0 - s) * start + s * end;
   }
   t.positions.col(num_waypoints - 1) = end;

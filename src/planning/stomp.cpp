@@ -59,6 +59,17 @@ std::string to_string(StompStatus status) {
   return "unknown";
 }
 
+std::string to_string(SeedTiming timing) {
+  return timing == SeedTiming::uniform ? "uniform" : "minimum-jerk";
+}
+
+SeedTiming parse_seed_timing(const std::string& text) {
+  if (text == "uniform") return SeedTiming::uniform;
+  check_input(text == "minimum-jerk", "seed timing '", text,
+              "' is not known, expected minimum-jerk or uniform");
+  return SeedTiming::minimum_jerk;
+}
+
 void StompOptions::validate() const {
   auto check = [](bool ok, const char* field, double value, const char* constraint) {
     check_argument(ok, "StompOptions::", field, " = ", value,
@@ -175,7 +186,8 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
       const IkResult second = solve_ik(*model_, problem.start, problem.goal, limits, leaning);
       if (second.usable() || second.goal_error < ik.goal_error) ik = second;
     }
-    current.trajectory = straight_line(problem.start, ik.configuration, n, problem.duration);
+    current.trajectory = straight_line(problem.start, ik.configuration, n, problem.duration,
+                                       options_.seed_timing == SeedTiming::minimum_jerk);
     if (!ik.usable()) result.message = ik.brief_report();
   }
   current.costs.resize(n);

@@ -113,6 +113,41 @@ TEST(Ik, RefusesGoalsOutOfReachAndNonFiniteInput) {
       check_goal_reachable(model, reach.start, torso + Vector3(0, 0, -(reach_length - 0.01))));
 }
 
+// The minimum-jerk timing stays on the same segment, is symmetric, starts and ends at rest, and has
+// less squared jerk than the uniform line once the motion is padded with rest before and after
+// (as the smoothness features pad it).
+TEST(Ik, StraightLineSeedWithMinimumJerkTiming) {
+  const Configuration a = Configuration::Zero(), b = Configuration::LinSpaced(-1, 1);
+  const int n = 100;
+  const Trajectory mj = straight_line(a, b, n, 1.0, true);
+  const Trajectory uniform = straight_line(a, b, n, 1.0);
+  EXPECT_EQ(mj.positions.col(0), a);
+  EXPECT_EQ(mj.positions.col(n - 1), b);
+  const Configuration dir = (b - a).normalized();
+  for (int i = 0; i < n; ++i) {
+    const Configuration d = mj.positions.col(i) - a;
+    EXPECT_LT((d - d.dot(dir) * dir).norm(), 1e-12) << "waypoint " << i << " leaves the segment";
+    if (i > 0) {
+      EXPECT_GE(d.dot(dir), (mj.positions.col(i - 1) - a).dot(dir)) << i;
+    }
+    const Configuration mirrored = mj.positions.col(n - 1 - i) - a;
+    EXPECT_NEAR(d.dot(dir) + mirrored.dot(dir), (b - a).norm(), 1e-12) << i;
+  }
+  // At rest at both ends: the first and last steps are far below the uniform line's.
+  const double step = (uniform.positions.col(1) - a).norm();
+  EXPECT_LT((mj.positions.col(1) - a).norm(), 1e-2 * step);
+  EXPECT_LT((b - mj.positions.col(n - 2)).norm(), 1e-2 * step);
+  auto padded_jerk = [&](const Matrix& q) {
+    Matrix p(kNumDof, n + 6);
+    p << a.replicate(1, 3), q, b.replicate(1, 3);
+    const Index m = p.cols() - 3;
+    const Matrix third =
+        p.rightCols(m) - 3 * p.middleCols(2, m) + 3 * p.middleCols(1, m) - p.leftCols(m);
+    return third.squaredNorm();
+  };
+  EXPECT_LT(padded_jerk(mj.positions), 0.1 * padded_jerk(uniform.positions));
+}
+
 TEST(Ik, StraightLineSeed) {
   Configuration a = Configuration::Zero(), b = Configuration::LinSpaced(-1, 1);
   const Trajectory t = straight_line(a, b, 100, 1.98);

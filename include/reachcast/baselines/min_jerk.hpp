@@ -21,6 +21,7 @@
 #include "reachcast/baselines/request.hpp"
 #include "reachcast/model/human_model.hpp"
 #include "reachcast/planning/dof_mask.hpp"
+#include "reachcast/planning/ik.hpp"  // min_jerk_timing
 
 namespace reachcast {
 
@@ -55,9 +56,6 @@ struct MinJerkOptions {
   /// @throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
 };
-
-/// Minimum-jerk timing s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (τ clamped to [0, 1]).
-double min_jerk_timing(double tau);
 
 /// The minimum-jerk palm path: 3 × N points from `from` to `to` at τ = i / (N − 1).
 /// @throws InputError for N < 2.

@@ -42,6 +42,7 @@
 #include "reachcast/io/recording.hpp"
 #include "reachcast/learning/sampler.hpp"
 #include "reachcast/model/human_model.hpp"
+#include "reachcast/planning/stomp.hpp"
 #include "reachcast/scene/scene.hpp"
 
 namespace reachcast {
@@ -57,7 +58,11 @@ struct ExperimentOptions {
   int max_iterations = 200;   ///< STOMP iterations of a plan (the original's 200)
   int replan_iterations = 0;  ///< iterations of the re-plans after the first (0 = max_iterations)
   bool replan_rows = true;    ///< also the re-planning rows of the STOMP methods
+  SeedTiming seed_timing = StompOptions{}.seed_timing;  ///< timing of the first plan's seed
   std::vector<std::string> methods = default_methods();
+  /// Weights files to use instead of learning (single plans / re-planning); empty = learn them.
+  /// Lets several experiments share one learning, e.g. to compare planner options.
+  std::string weights_noreplan, weights_replan;
   bool force = false;    ///< overwrite an existing output folder
   int plot_motions = 3;  ///< test motions whose palm paths are plotted
   /// Progress lines (one per finished row, with elapsed time and ETA); empty = silent.

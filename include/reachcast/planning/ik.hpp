@@ -78,12 +78,18 @@ IkResult solve_ik(const HumanModel& model,
                   const JointLimits& limits,
                   const IkOptions& options = {});
 
+/// Minimum-jerk timing s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (τ clamped to [0, 1]; Flash & Hogan 1985).
+double min_jerk_timing(double tau);
+
 /// Straight line in configuration space from `start` to `end` over `num_waypoints` waypoints
-/// spanning `duration` seconds.
+/// spanning `duration` seconds: waypoint i at start + s(τ)·(end − start), τ = i / (N − 1), with
+/// s(τ) = τ (uniform, the default) or min_jerk_timing(τ) (zero velocity and acceleration at both
+/// ends: the minimum of the integrated squared jerk between the two ends).
 /// @throws InputError for num_waypoints < 2, a non-positive or non-finite duration.
 Trajectory straight_line(const Configuration& start,
                          const Configuration& end,
                          int num_waypoints,
-                         double duration);
+                         double duration,
+                         bool minimum_jerk_timing = false);
 
 }  // namespace reachcast

@@ -34,7 +34,16 @@
 
 namespace reachcast {
 
-/// Options of GoalSetStomp. Defaults are the original's (reference §2).
+/// How the seed's waypoints are spaced along its configuration-space line.
+enum class SeedTiming { minimum_jerk, uniform };
+
+/// Options of GoalSetStomp. Defaults are the original's (reference §2), except seed_timing.
+
+/// "minimum-jerk" or "uniform" (the command-line spelling).
+std::string to_string(SeedTiming timing);
+/// @throws InputError naming the value and the accepted ones.
+SeedTiming parse_seed_timing(const std::string& text);
+
 struct StompOptions {
   int num_waypoints = 100;      ///< N
   int max_iterations = 200;     ///< the original ran exactly 200
@@ -69,6 +78,13 @@ struct StompOptions {
   /// targets (5 of the 73 T-RO training goals need it).
   IkOptions ik;
   bool ik_pelvis_fallback = true;
+  /// Timing of the seed's straight line in configuration space. `minimum_jerk` (the default)
+  /// spaces the waypoints by s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, so the seed starts and ends at rest with a
+  /// bell-shaped speed, as people reach; `uniform` is the original's constant-speed line, whose
+  /// speed jumps at both ends. STOMP keeps most of its seed's timing (on the 58/15 T-RO split the
+  /// uniform seed leaves the predictions 27 % less smooth than the recordings by spectral arc
+  /// length, the minimum-jerk one within 3 %; docs/results.md).
+  SeedTiming seed_timing = SeedTiming::minimum_jerk;
   int num_threads = 0;     ///< 0 = all hardware threads
   std::uint64_t seed = 0;  ///< echoed in the result
 
