@@ -42,6 +42,8 @@ void add_common(CLI::App* cmd, CommonArgs* args) {
   cmd->add_option("--seed-timing", args->seed_timing,
                   "Timing of the STOMP seed's line: minimum-jerk or uniform (the original's)")
       ->capture_default_str();
+  cmd->add_flag("--converge", args->options.converge,
+                "Stop each plan early when its cost stops improving (default: all iterations)");
   cmd->add_flag("--no-replan-rows", args->no_replan_rows,
                 "Only single-plan rows (skips the cut weights and all re-planning)");
   cmd->add_option("--methods", args->methods,

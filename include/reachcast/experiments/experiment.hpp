@@ -55,7 +55,11 @@ struct ExperimentOptions {
   int samples = 300;       ///< IOC samples per demonstration
   std::string regularizer = "0.01";  ///< IOC L1 regulariser: θ ≥ 0 or "auto" (paper: 0.01)
   std::uint64_t learn_seed = SamplerOptions{}.seed;  ///< seed of the IOC sampler (original's)
-  int max_iterations = 200;   ///< STOMP iterations of a plan (the original's 200)
+  int max_iterations = 200;  ///< STOMP iterations of a plan (the original's 200)
+  /// Stop a plan early by StompOptions' convergence test. Off by default: the original ran every
+  /// plan for its 200 iterations, and on the 58/15 T-RO split stopping early (after 10–20
+  /// iterations, typically) costs 0.9 task / 3.8 joint DTW points (docs/results.md).
+  bool converge = false;
   int replan_iterations = 0;  ///< iterations of the re-plans after the first (0 = max_iterations)
   bool replan_rows = true;    ///< also the re-planning rows of the STOMP methods
   SeedTiming seed_timing = StompOptions{}.seed_timing;  ///< timing of the first plan's seed
