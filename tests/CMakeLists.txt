@@ -35,6 +35,9 @@ reachcast_test(features/weights_test)
 reachcast_test(evaluation/dtw_test)
 reachcast_test(evaluation/spectral_test)
 reachcast_test(evaluation/scores_test)
+add_test(NAME IndependentDtw.ScoresCsvAgreesWithPythonImplementation
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/independent_dtw_test.sh
+    $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data)
 
 reachcast_test(planning/metric_test)
 reachcast_test(planning/joint_limit_projection_test)
