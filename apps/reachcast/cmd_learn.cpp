@@ -17,6 +17,7 @@ void add_learn(CLI::App& app) {
                                                              objective = "paper";
     bool cut = false;
     int samples = 300, threads = 0;
+    double sampler_sigma = SamplerOptions{}.sigma;
     std::uint64_t seed = SamplerOptions{}.seed;
   };
   auto args = std::make_shared<Args>();
@@ -38,6 +39,10 @@ void add_learn(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--limits", args->limits,
                   "Joint-limits JSON (default: derived from the --recordings folder)");
+  cmd->add_option("--sampler-sigma", args->sampler_sigma,
+                  "IOC sampling noise: sigma x range/3 per DoF (the original's 1e-4)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "Seed of the sampler")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->capture_default_str()
@@ -47,6 +52,7 @@ void add_learn(CLI::App& app) {
     LearnOptions options;
     options.demos.cut = args->cut;
     options.sampler.samples = args->samples;
+    options.sampler.sigma = args->sampler_sigma;
     options.sampler.seed = args->seed;
     options.ioc.objective = parse_objective(args->objective, "--objective");
     parse_regularizer(args->regularizer);  // bad text is exit 2 before any work

@@ -20,6 +20,7 @@ void add_recovery(CLI::App& app) {
     std::string recordings, partners, scene, limits, output;
     int motions = RecoveryOptions{}.motions, samples = RecoveryOptions{}.samples,
         iterations = StompOptions{}.max_iterations, threads = 0;
+    double sampler_sigma = SamplerOptions{}.sigma;
     std::uint64_t seed = RecoveryOptions{}.seed;
   };
   auto args = std::make_shared<Args>();
@@ -41,6 +42,10 @@ void add_recovery(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--limits", args->limits,
                   "Joint-limits JSON (default: derived from the --recordings folder)");
+  cmd->add_option("--sampler-sigma", args->sampler_sigma,
+                  "IOC sampling noise: sigma x range/3 per DoF (the original's 1e-4)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "Seed of the study")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->capture_default_str()
@@ -50,6 +55,7 @@ void add_recovery(CLI::App& app) {
     RecoveryOptions options;
     options.motions = args->motions;
     options.samples = args->samples;
+    options.sampler.sigma = args->sampler_sigma;
     options.stomp.max_iterations = args->iterations;
     options.seed = args->seed;
     options.threads = args->threads;

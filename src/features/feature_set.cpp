@@ -23,21 +23,6 @@ inline double wrapped_difference(double a, double b) {
   return d;
 }
 
-// Radius of a sphere centred on the obstacle's position that contains the whole obstacle.
-double bounding_radius(const Obstacle& o) {
-  switch (o.shape) {
-    case ShapeType::box:
-      return 0.5 * o.size.norm();
-    case ShapeType::cylinder:
-      return std::hypot(o.radius, 0.5 * o.length);
-    case ShapeType::sphere:
-      return o.radius;
-    case ShapeType::capsule:
-      return o.radius + 0.5 * o.length;
-  }
-  return std::numeric_limits<double>::infinity();
-}
-
 }  // namespace
 
 void FeatureSetOptions::validate() const {
@@ -230,15 +215,14 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
     if (scene) {
       const auto& obs = scene->obstacles();
       for (int o = 0; o < int(obs.size()); ++o) {
-        ws.colliders.push_back({obs[o].position, bounding_radius(obs[o]), o, -1});
+        ws.colliders.push_back({obs[o].position, obs[o].bounding_radius(), o, -1});
       }
     }
     if (partner) {
       ws.partner_body = partner_body(model, ws.partner_fk);
       for (int c = 0; c < kNumPartnerCapsules; ++c) {
         const Capsule& cap = ws.partner_body[c];
-        ws.colliders.push_back(
-            {0.5 * (cap.a + cap.b), 0.5 * (cap.b - cap.a).norm() + cap.radius, -1, c});
+        ws.colliders.push_back({0.5 * (cap.a + cap.b), bounding_radius(cap), -1, c});
       }
     }
   }

@@ -67,16 +67,27 @@ double penetration(const HumanModel& model,
   for (int j = 0; j < layout.total(); ++j) {
     const Sphere& sphere = (*spheres)[size_t(j)];
     const bool hand = j >= layout.first_hand();
-    double distance = std::numeric_limits<double>::infinity();
+    // Only shapes closer than radius − depth can deepen the penetration: the bounding balls rule
+    // out most of them before their exact distance is computed.
+    auto deepen = [&](const Vector3& centre, double bound, auto&& exact) {
+      if ((sphere.centre - centre).norm() - bound < sphere.radius - depth) {
+        depth = std::max(depth, sphere.radius - exact());
+      }
+    };
     if (c.scene) {
       for (int o = 0; o < int(c.scene->obstacles().size()); ++o) {
         if (hand && skip_goal && o == c.goal_obstacle) continue;
-        distance =
-            std::min(distance, c.scene->obstacles()[size_t(o)].signed_distance(sphere.centre));
+        const Obstacle& obstacle = c.scene->obstacles()[size_t(o)];
+        deepen(obstacle.position, obstacle.bounding_radius(),
+               [&] { return obstacle.signed_distance(sphere.centre); });
       }
     }
-    if (c.has_partner) distance = std::min(distance, signed_distance(c.partner, sphere.centre));
-    depth = std::max(depth, sphere.radius - distance);
+    if (c.has_partner) {
+      for (const Capsule& capsule : c.partner) {
+        deepen(0.5 * (capsule.a + capsule.b), bounding_radius(capsule),
+               [&] { return signed_distance(capsule, sphere.centre); });
+      }
+    }
   }
   return depth;
 }

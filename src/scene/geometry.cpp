@@ -50,6 +50,20 @@ Matrix3 rotation_from_rpy(double roll, double pitch, double yaw) {
       .toRotationMatrix();
 }
 
+double Obstacle::bounding_radius() const {
+  switch (shape) {
+    case ShapeType::box:
+      return 0.5 * size.norm();
+    case ShapeType::cylinder:
+      return std::hypot(radius, 0.5 * length);
+    case ShapeType::sphere:
+      return radius;
+    case ShapeType::capsule:
+      return radius + 0.5 * length;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
 double Obstacle::signed_distance(const Vector3& point) const {
   switch (shape) {
     case ShapeType::sphere:

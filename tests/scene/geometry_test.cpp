@@ -171,6 +171,28 @@ TEST(Geometry, DistanceIsOneLipschitzAndZeroOnTheSurface) {
   }
 }
 
+// The bounding ball contains the shape (‖p − position‖ − R never exceeds the distance) and is the
+// smallest ball about `position` that does (some surface point lies on it).
+TEST(Geometry, BoundingRadiusBoundsTheDistanceTightly) {
+  RandomStream rng(14);
+  for (const Obstacle& o : test_obstacles(rng)) {
+    const double r = o.bounding_radius();
+    for (int trial = 0; trial < 2000; ++trial) {
+      const Vector3 p = o.position + random_vector(rng, 0.6);
+      EXPECT_LE((p - o.position).norm() - r, o.signed_distance(p) + 1e-12) << o.name;
+    }
+    double farthest = 0;
+    for (const Vector3& local : sample(o, 0.003).surface)
+      farthest = std::max(farthest, local.norm());
+    EXPECT_NEAR(farthest, r, 0.003) << o.name;
+  }
+  Capsule c{Vector3(0.1, 0.2, 0.3), Vector3(0.4, -0.1, 0.5), 0.05};
+  for (int trial = 0; trial < 500; ++trial) {
+    const Vector3 p = random_vector(rng, 0.8);
+    EXPECT_LE((p - 0.5 * (c.a + c.b)).norm() - bounding_radius(c), signed_distance(c, p) + 1e-12);
+  }
+}
+
 TEST(Geometry, RigidMotionOfPointAndObstacleKeepsTheDistance) {
   RandomStream rng(13);
   for (Obstacle o : test_obstacles(rng)) {

@@ -38,10 +38,16 @@ struct Obstacle {
 
   /// Exact signed distance from a point to the surface (negative inside).
   double signed_distance(const Vector3& point) const;
+  /// Radius of the ball about `position` that contains the obstacle: ‖p − position‖ − radius is
+  /// a lower bound of signed_distance(p), a cheap test that rules most obstacles out.
+  double bounding_radius() const;
 };
 
 /// Exact signed distance between a point and a capsule's surface (a == b: a sphere).
 double signed_distance(const Capsule& capsule, const Vector3& point);
+
+/// Radius of the ball about the capsule's midpoint that contains it.
+inline double bounding_radius(const Capsule& c) { return 0.5 * (c.b - c.a).norm() + c.radius; }
 
 /// Exact signed distance between a point and a sphere's surface.
 inline double signed_distance(const Sphere& sphere, const Vector3& point) {
