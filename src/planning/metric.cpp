@@ -13,6 +13,10 @@ std::string to_string(SmoothnessOrder order) {
 
 std::string to_string(EndCondition end) { return end == EndCondition::free ? "free" : "fixed"; }
 
+std::string to_string(HeldEnd held) {
+  return held == HeldEnd::at_rest ? "at-rest" : "free-velocity";
+}
+
 Vector finite_difference_stencil(SmoothnessOrder order) {
   Vector s;
   if (order == SmoothnessOrder::acceleration) {
@@ -40,7 +44,10 @@ Matrix finite_difference_matrix(int num_variables, SmoothnessOrder order) {
   return k;
 }
 
-BandMatrix finite_difference_precision(int num_variables, SmoothnessOrder order) {
+BandMatrix finite_difference_precision(int num_variables,
+                                       SmoothnessOrder order,
+                                       HeldEnd first,
+                                       HeldEnd last) {
   check_argument(num_variables > 0,
                  "finite_difference_precision(): num_variables = ", num_variables,
                  ", expected > 0");
@@ -51,15 +58,50 @@ BandMatrix finite_difference_precision(int num_variables, SmoothnessOrder order)
     for (int j = 0; j + k < taps; ++j) autocorrelation[k] += s[j] * s[j + k];
   }
   // Band narrower than the matrix: keep only the diagonals that exist.
-  return BandMatrix::toeplitz(num_variables,
-                              autocorrelation.head(std::min(taps, num_variables)).eval());
+  BandMatrix r = BandMatrix::toeplitz(num_variables,
+                                      autocorrelation.head(std::min(taps, num_variables)).eval());
+  // Free velocity (acceleration only): remove the rows k_r of K that reach past the held value,
+  // R −= k_r k_rᵀ (row r covers variables r − taps + 1 … r; the first taps − 2 rows, and the last
+  // as many), and add the three-point second difference at the waypoint next to the held one,
+  // (held, −2, 1), which needs no value beyond the end.
+  const bool free_first = first == HeldEnd::free_velocity,
+             free_last = last == HeldEnd::free_velocity;
+  if (!free_first && !free_last) return r;
+  check_argument(order == SmoothnessOrder::acceleration && num_variables >= taps,
+                 "finite_difference_precision(): a free-velocity end needs the acceleration order "
+                 "and at least ",
+                 taps, " variables; got ", to_string(order), " and ", num_variables);
+  const int dropped = taps - 2, rows = num_variables + taps - 1;
+  auto drop_row = [&](int row) {
+    for (int j = 0; j < taps; ++j) {
+      const int cj = row - (taps - 1) + j;
+      if (cj < 0 || cj >= num_variables) continue;
+      for (int i = j; i < taps; ++i) {
+        const int ci = row - (taps - 1) + i;
+        if (ci < num_variables) r.lower(ci - cj, cj) -= s[i] * s[j];
+      }
+    }
+  };
+  const int last_variable = num_variables - 1;
+  if (free_first) {
+    for (int row = 0; row < dropped; ++row) drop_row(row);
+    r.lower(0, 0) += 4.0, r.lower(1, 0) -= 2.0, r.lower(0, 1) += 1.0;
+  }
+  if (free_last) {
+    for (int row = rows - dropped; row < rows; ++row) drop_row(row);
+    r.lower(0, last_variable) += 4.0, r.lower(1, last_variable - 1) -= 2.0;
+    r.lower(0, last_variable - 1) += 1.0;
+  }
+  return r;
 }
 
-TrajectoryMetric::TrajectoryMetric(int num_waypoints,
-                                   SmoothnessOrder order,
-                                   EndCondition end,
-                                   int free_offset)
-    : num_waypoints_(num_waypoints), order_(order), end_(end), free_offset_(free_offset) {
+TrajectoryMetric::TrajectoryMetric(
+    int num_waypoints, SmoothnessOrder order, EndCondition end, int free_offset, HeldEnd held)
+    : num_waypoints_(num_waypoints),
+      order_(order),
+      end_(end),
+      held_(held),
+      free_offset_(free_offset) {
   check_argument(num_waypoints >= 3, "TrajectoryMetric: num_waypoints = ", num_waypoints,
                  ", expected >= 3");
   check_argument(free_offset >= 0, "TrajectoryMetric: free_offset = ", free_offset,
@@ -69,7 +111,8 @@ TrajectoryMetric::TrajectoryMetric(int num_waypoints,
                  " with a fixed end; a fixed end takes no free offset");
   num_free_ = end == EndCondition::free ? num_waypoints - 1 : num_waypoints - 2;
   const int n = num_free_ + free_offset_;
-  const BandMatrix r = finite_difference_precision(n, order);
+  const BandMatrix r = finite_difference_precision(
+      n, order, held, end == EndCondition::fixed ? held : HeldEnd::at_rest);
   bandwidth_ = r.bandwidth;
   const int b = bandwidth_;
 
@@ -99,7 +142,8 @@ TrajectoryMetric::TrajectoryMetric(int num_waypoints,
       precision_.lower(i - j, j) = s;
     }
   }
-  fixed_end_ = finite_difference_precision(num_free_, order);
+  fixed_end_ = finite_difference_precision(num_free_, order, held,
+                                           end == EndCondition::fixed ? held : HeldEnd::at_rest);
 
   last_column_ = Vector::Zero(num_waypoints_);
   if (end_ == EndCondition::free) {
@@ -117,11 +161,11 @@ TrajectoryMetric::TrajectoryMetric(int num_waypoints,
   }
 }
 
-TrajectoryMetric TrajectoryMetric::stomp(int num_waypoints, double free_end_ratio) {
+TrajectoryMetric TrajectoryMetric::stomp(int num_waypoints, double free_end_ratio, HeldEnd held) {
   check_argument(free_end_ratio > 0, "TrajectoryMetric::stomp(): free_end_ratio = ", free_end_ratio,
                  ", expected > 0");
   return TrajectoryMetric(num_waypoints, SmoothnessOrder::acceleration, EndCondition::free,
-                          int(std::lround(num_waypoints / free_end_ratio)));
+                          int(std::lround(num_waypoints / free_end_ratio)), held);
 }
 
 TrajectoryMetric TrajectoryMetric::ioc(int num_waypoints) {

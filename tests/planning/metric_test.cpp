@@ -53,9 +53,13 @@ TEST(Metric, BandCholeskyMatchesDense) {
 TEST(Metric, CovarianceIsWaypointBlockOfFreeEndInverse) {
   for (const TrajectoryMetric& m :
        {TrajectoryMetric::stomp(100), TrajectoryMetric::ioc(60),
-        TrajectoryMetric(50, SmoothnessOrder::acceleration, EndCondition::fixed)}) {
+        TrajectoryMetric(50, SmoothnessOrder::acceleration, EndCondition::fixed),
+        TrajectoryMetric::stomp(100, 2.7, HeldEnd::free_velocity),
+        TrajectoryMetric(50, SmoothnessOrder::acceleration, EndCondition::fixed, 0,
+                         HeldEnd::free_velocity)}) {
     const int n1 = m.num_free(), n = n1 + m.free_offset(), N = m.num_waypoints();
-    const Matrix r_free = finite_difference_precision(n, m.order()).dense();
+    const HeldEnd last = m.end() == EndCondition::fixed ? m.held_end() : HeldEnd::at_rest;
+    const Matrix r_free = finite_difference_precision(n, m.order(), m.held_end(), last).dense();
     const Matrix r_inv = r_free.inverse();
     const Matrix sigma = m.covariance();
     ASSERT_EQ(sigma.rows(), N);
@@ -86,6 +90,68 @@ TEST(Metric, CovarianceIsWaypointBlockOfFreeEndInverse) {
     EXPECT_LT(
         (m.fixed_end_precision().dense() - r_free.topLeftCorner(n1, n1)).cwiseAbs().maxCoeff(),
         kTol);
+  }
+}
+
+// A free-velocity end: K has one acceleration per interior waypoint, the original's five-point
+// stencil where it fits between the held values and the three-point one next to them.
+TEST(Metric, FreeVelocityPrecisionIsKtKOfInteriorAccelerations) {
+  const int n = 30;  // free variables = waypoints 1 … n; waypoints 0 and n + 1 held
+  const Vector s5 = finite_difference_stencil(SmoothnessOrder::acceleration);
+  Matrix k = Matrix::Zero(n, n);
+  for (int row = 0; row < n; ++row) {  // acceleration at waypoint row + 1 = variable row
+    if (row == 0 || row == n - 1) {
+      const Vector s3 = (Vector(3) << 1.0, -2.0, 1.0).finished();
+      for (int j = 0; j < 3; ++j) {
+        const int c = row - 1 + j;
+        if (c >= 0 && c < n) k(row, c) = s3[j];
+      }
+    } else {
+      for (int j = 0; j < 5; ++j) {
+        const int c = row - 2 + j;
+        if (c >= 0 && c < n) k(row, c) = s5[j];
+      }
+    }
+  }
+  const Matrix r = finite_difference_precision(n, SmoothnessOrder::acceleration,
+                                               HeldEnd::free_velocity, HeldEnd::free_velocity)
+                       .dense();
+  EXPECT_LT((k.transpose() * k - r).cwiseAbs().maxCoeff(), kTol);
+  // One side only: the other side keeps the original's padding rows.
+  const Matrix k_full = finite_difference_matrix(n, SmoothnessOrder::acceleration);
+  Matrix k_first(k_full.rows() - 3 + 1, n);
+  k_first.row(0) = k.row(0);
+  k_first.bottomRows(k_full.rows() - 3) = k_full.bottomRows(k_full.rows() - 3);
+  const Matrix r_first = finite_difference_precision(n, SmoothnessOrder::acceleration,
+                                                     HeldEnd::free_velocity, HeldEnd::at_rest)
+                             .dense();
+  EXPECT_LT((k_first.transpose() * k_first - r_first).cwiseAbs().maxCoeff(), kTol);
+  const Eigen::SelfAdjointEigenSolver<Matrix> eig(r);
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+  EXPECT_THROW(finite_difference_precision(n, SmoothnessOrder::jerk, HeldEnd::free_velocity),
+               std::invalid_argument);
+}
+
+// The original's padding holds the trajectory at rest beyond a held end, so the noise hardly
+// changes the velocity there (STOMP keeps its seed's end velocities); a free-velocity end lets
+// the first step vary at least as much as a step in the middle.
+TEST(Metric, FreeVelocityEndLetsTheNoiseChangeTheEndVelocity) {
+  for (EndCondition end : {EndCondition::fixed, EndCondition::free}) {
+    const int offset = end == EndCondition::free ? 37 : 0;
+    const auto velocity_variance = [](const Matrix& sigma, int i) {
+      return sigma(i + 1, i + 1) - 2 * sigma(i, i + 1) + sigma(i, i);
+    };
+    const Matrix at_rest =
+        TrajectoryMetric(100, SmoothnessOrder::acceleration, end, offset).covariance();
+    const Matrix free =
+        TrajectoryMetric(100, SmoothnessOrder::acceleration, end, offset, HeldEnd::free_velocity)
+            .covariance();
+    EXPECT_LT(velocity_variance(at_rest, 0), 0.25 * velocity_variance(at_rest, 49))
+        << to_string(end);
+    EXPECT_GT(velocity_variance(free, 0), velocity_variance(free, 49)) << to_string(end);
+    if (end == EndCondition::fixed) {
+      EXPECT_GT(velocity_variance(free, 98), velocity_variance(free, 49));
+    }
   }
 }
 

@@ -32,6 +32,22 @@ std::string to_string(SmoothnessOrder order);
 enum class EndCondition { free, fixed };
 std::string to_string(EndCondition end);
 
+/// How the stencil meets a held end (waypoint 0, and the last waypoint with EndCondition::fixed).
+enum class HeldEnd {
+  /// The original's: every placement of the stencil that touches a free variable, the held end
+  /// padded with held values as if the trajectory rested before (after) it. Noise and the
+  /// smoothing M then vanish with their velocity at the end (for N = 100 the noise s.d. at
+  /// waypoint 1 is 1 % of the midpoint's), so STOMP keeps the seed's end velocities.
+  at_rest,
+  /// Acceleration only: one acceleration per waypoint strictly inside the trajectory, as a
+  /// minimum-acceleration cost has. The placements that reach past the held waypoint are dropped
+  /// and the waypoint next to it gets the three-point second difference (held, −2, 1), which needs
+  /// no value beyond the end: the end's position is held, its velocity is free, and lines through
+  /// the held value are as smooth to the metric as to the cost (no kink next to the end).
+  free_velocity,
+};
+std::string to_string(HeldEnd held);
+
 /// Stencil of the finite difference (unit time step), first tap first.
 Vector finite_difference_stencil(SmoothnessOrder order);
 
@@ -39,8 +55,12 @@ Vector finite_difference_stencil(SmoothnessOrder order);
 /// stencil that touches a variable, (num_variables + taps − 1) × num_variables.
 Matrix finite_difference_matrix(int num_variables, SmoothnessOrder order);
 
-/// R = KᵀK of finite_difference_matrix as a band matrix.
-BandMatrix finite_difference_precision(int num_variables, SmoothnessOrder order);
+/// R = KᵀK of finite_difference_matrix as a band matrix. With HeldEnd::free_velocity on a side
+/// (acceleration only, num_variables ≥ 5) K's rows at that side are those HeldEnd describes.
+BandMatrix finite_difference_precision(int num_variables,
+                                       SmoothnessOrder order,
+                                       HeldEnd first = HeldEnd::at_rest,
+                                       HeldEnd last = HeldEnd::at_rest);
 
 /// Free-end metric of trajectories of N waypoints, identical for every DoF. Immutable after
 /// construction and shareable between threads.
@@ -49,20 +69,26 @@ class TrajectoryMetric {
   /// @param num_waypoints N ≥ 3.
   /// @param free_offset extra free variables after the last waypoint (EndCondition::free only;
   ///        0 keeps the end loosely held by the padding).
+  /// @param held how the metric meets the held ends (the start; the end if fixed). A free end's
+  ///        padding after the free offset is always the original's.
   /// @throws std::invalid_argument for N < 3, a negative offset, or an offset with a fixed end.
   TrajectoryMetric(int num_waypoints,
                    SmoothnessOrder order,
                    EndCondition end = EndCondition::free,
-                   int free_offset = 0);
+                   int free_offset = 0,
+                   HeldEnd held = HeldEnd::at_rest);
 
   /// STOMP's metric: acceleration, free_offset = round(N / free_end_ratio) (37 for N = 100).
-  static TrajectoryMetric stomp(int num_waypoints, double free_end_ratio = 2.7);
+  static TrajectoryMetric stomp(int num_waypoints,
+                                double free_end_ratio = 2.7,
+                                HeldEnd held = HeldEnd::at_rest);
   /// The IOC goal-set sampler's metric: jerk, free_offset = N.
   static TrajectoryMetric ioc(int num_waypoints);
 
   int num_waypoints() const { return num_waypoints_; }
   SmoothnessOrder order() const { return order_; }
   EndCondition end() const { return end_; }
+  HeldEnd held_end() const { return held_; }
   int free_offset() const { return free_offset_; }
   /// Free waypoints are 1 … num_free(): N − 1 with a free end, N − 2 with a fixed end.
   int num_free() const { return num_free_; }
@@ -104,6 +130,7 @@ class TrajectoryMetric {
   int num_waypoints_;
   SmoothnessOrder order_;
   EndCondition end_;
+  HeldEnd held_;
   int free_offset_;
   int num_free_;
   int bandwidth_;
