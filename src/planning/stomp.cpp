@@ -15,8 +15,9 @@ namespace {
 
 TrajectoryMetric make_metric(const StompOptions& o) {
   o.validate();
-  if (o.goal_set) return TrajectoryMetric::stomp(o.num_waypoints, o.free_end_ratio);
-  return TrajectoryMetric(o.num_waypoints, SmoothnessOrder::acceleration, EndCondition::fixed);
+  if (o.goal_set) return TrajectoryMetric::stomp(o.num_waypoints, o.free_end_ratio, o.held_end);
+  return TrajectoryMetric(o.num_waypoints, SmoothnessOrder::acceleration, EndCondition::fixed, 0,
+                          o.held_end);
 }
 
 // One rollout (or the current trajectory) with its per-waypoint costs.

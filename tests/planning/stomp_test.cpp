@@ -64,8 +64,8 @@ class StompRealReach : public ::testing::Test {
 
 // Classic STOMP (both ends held) on Σ‖ξ_i − ξ*_i‖² with ξ* the straight line between the ends:
 // the optimum is recovered, from a bent warm start, to within STOMP's stochastic noise floor.
-// (On a pure squared-acceleration cost from a bent start STOMP makes almost no progress: the bend
-// is the metric's softest mode, so its cost signal is below the noise of 20 rollouts.)
+// (On a pure squared-acceleration cost the original's metric cannot change the bent start's end
+// velocities; see PlanarMinimumAccelerationPathIsRecoveredFromABentStart.)
 TEST(Stomp, FixedEndQuadraticCostRecoversTheKnownOptimum) {
   const HumanModel model = HumanModel::load_default();
   const JointLimits limits = box_limits(2.0);
@@ -97,6 +97,65 @@ TEST(Stomp, FixedEndQuadraticCostRecoversTheKnownOptimum) {
   EXPECT_LT(r.cost, 0.25 * r.cost_history.front());
   EXPECT_EQ(r.trajectory.positions.col(0), bent.positions.col(0));
   EXPECT_EQ(r.trajectory.positions.col(39), bent.positions.col(39));  // the end is held
+}
+
+// Issue #3: with no obstacle and no partner, the minimum-acceleration path between held ends is the
+// straight line (cost 0), and STOMP recovers it from a sine-bent start on a planar 2-DoF problem.
+// It needs HeldEnd::free_velocity: the original's metric keeps the seed's end velocities, and
+// stalls at the parabola with the sine's end slopes (~80 % of the bend, ~80 % of the cost).
+TEST(Stomp, PlanarMinimumAccelerationPathIsRecoveredFromABentStart) {
+  const HumanModel model = HumanModel::load_default();
+  const JointLimits limits = box_limits(2.0);
+  constexpr int kN = 100;
+  StompOptions options;
+  options.goal_set = false;
+  options.num_waypoints = kN;
+  options.convergence_tolerance = 0;
+  options.planned = DofMask{};
+  options.planned[dof::kShoulderX] = true;
+  options.planned[dof::kElbowZ] = true;
+  options.held_end = HeldEnd::free_velocity;
+  // STOMP's result wanders within a noise floor that scales with σ: each rollout adds its own
+  // acceleration energy σ² tr(AΣ), at the default noise ~35 times the seed's cost, so the default
+  // σ ends near 1 % of the cost and 10 % of the bend. A 30 times smaller σ still crosses the bend
+  // in the 200 iterations and puts the floor well inside the tolerances below.
+  options.noise_stddev = 5e-5;
+  options.seed = 3;
+  const GoalSetStomp stomp(model, options);
+
+  Configuration a = Configuration::Zero(), b = Configuration::Zero();
+  a[dof::kShoulderX] = -0.3, a[dof::kElbowZ] = 0.2;
+  b[dof::kShoulderX] = 0.4, b[dof::kElbowZ] = 0.9;
+  const Trajectory line = straight_line(a, b, kN, 1.0);
+  Trajectory bent = line;
+  constexpr double kBend = 0.2;
+  for (int i = 1; i + 1 < kN; ++i) {
+    const double s = kBend * std::sin(M_PI * i / double(kN - 1));
+    bent.positions(dof::kShoulderX, i) += s;
+    bent.positions(dof::kElbowZ, i) -= s;
+  }
+  StompProblem problem;
+  problem.start = a;
+  problem.goal = palm(model, b);
+  problem.duration = 1.0;
+  problem.limits = &limits;
+  problem.initial = &bent;
+  const QuadraticCost cost(Matrix(), 0.0, 1.0);  // Σ‖ξ_{i+1} − 2ξ_i + ξ_{i−1}‖²
+  const StompResult r = stomp.plan(problem, cost);
+  ASSERT_TRUE(r.usable()) << r.brief_report();
+  // Recovered: within 5 % of the bend of the line everywhere, and below 1 % of the seed's cost
+  // (the stalled original keeps ~80 % of both). The parabola the original stalls at, and the kink
+  // next to the ends a five-point stencil reaching past a held end leaves, both fail these.
+  EXPECT_LT((r.trajectory.positions - line.positions).cwiseAbs().maxCoeff(), 0.05 * kBend)
+      << r.brief_report();
+  EXPECT_LT(r.cost, 0.01 * r.cost_history.front()) << r.brief_report();
+  EXPECT_EQ(r.trajectory.positions.col(0), line.positions.col(0));
+  EXPECT_EQ(r.trajectory.positions.col(kN - 1), line.positions.col(kN - 1));  // ends held
+  for (int d = 0; d < kNumDof; ++d) {  // only the planned DoFs move
+    if (!options.planned[d]) {
+      EXPECT_EQ(r.trajectory.positions.row(d), line.positions.row(d)) << "DoF " << d;
+    }
+  }
 }
 
 TEST_F(StompRealReach, ReachesTheGoalWithinLimitsAndBestCostNeverIncreases) {

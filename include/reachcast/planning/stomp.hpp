@@ -57,6 +57,16 @@ struct StompOptions {
   /// true: the last waypoint is free and projected onto the goal point (Goal Set STOMP).
   /// false: classic STOMP, the last waypoint is held at the seed's end.
   bool goal_set = true;
+  /// How the sampling metric (noise, smoothing M, joint-limit projection) meets the held start
+  /// (and the held end with goal_set = false). `at_rest` is the original's: the noise vanishes
+  /// with its velocity at a held end, so STOMP cannot change the seed's start (end) velocity and
+  /// on a cost that leaves it free it stalls at the best path with the seed's end velocities
+  /// (from a sine-bent seed, a parabola keeping ~80 % of the bend). `free_velocity` holds only
+  /// the position and lets the rollouts change the end velocity: use it when the cost, not the
+  /// seed, should decide the end velocities. The default stays the original's: the default
+  /// (minimum-jerk) seed already starts and ends at rest, as people do, and a re-planned start
+  /// keeps the velocity of the motion so far.
+  HeldEnd held_end = HeldEnd::at_rest;
   /// Weight rollouts by cost-to-go Σ_{j≥i} c_j (STOMP/PI²) rather than by the waypoint's cost.
   bool use_cost_to_go = true;
   /// Converged when the best cost improved by less than convergence_tolerance (relative) over the
