@@ -42,6 +42,8 @@ void add_common(CLI::App* cmd, CommonArgs* args) {
   cmd->add_option("--seed-timing", args->seed_timing,
                   "Timing of the STOMP seed's line: minimum-jerk or uniform (the original's)")
       ->capture_default_str();
+  cmd->add_flag("--end-at-rest", args->options.end_at_rest,
+                "STOMP's free end rests (the motion stops at the goal) instead of the original's");
   cmd->add_flag("--converge", args->options.converge,
                 "Stop each plan early when its cost stops improving (default: all iterations)");
   cmd->add_flag("--no-replan-rows", args->no_replan_rows,

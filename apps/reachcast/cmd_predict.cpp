@@ -18,7 +18,7 @@ void add_predict(CLI::App& app) {
     std::string seed_timing = "minimum-jerk";
     std::uint64_t seed = 1;
     int threads = 0;
-    bool replan = false;
+    bool replan = false, end_at_rest = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--recording", args->recording, "Active person's recording (50-column CSV)")
@@ -35,6 +35,8 @@ void add_predict(CLI::App& app) {
                   "Joint limits JSON (default: the weights file's, else the shipped T-RO limits)");
   cmd->add_option("--seed", args->seed, "Seed of the stochastic optimiser")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Threads (0 = all cores)")->capture_default_str();
+  cmd->add_flag("--end-at-rest", args->end_at_rest,
+                "The free end rests (the motion stops at the goal) instead of the original's");
   cmd->add_option("--seed-timing", args->seed_timing,
                   "Timing of the seed's line: minimum-jerk or uniform (the original's)")
       ->capture_default_str();
@@ -72,6 +74,7 @@ void add_predict(CLI::App& app) {
     options.seed = args->seed;
     options.num_threads = args->threads;
     options.seed_timing = parse_seed_timing(args->seed_timing);
+    options.end_at_rest = args->end_at_rest;
     const GoalSetStomp stomp(model, options);
     ReplanOptions replan;
     replan.replan = args->replan;

@@ -352,6 +352,7 @@ ExperimentResult run_experiment(const ExperimentInput& input,
   StompOptions so;
   so.max_iterations = options.max_iterations;
   so.seed_timing = options.seed_timing;
+  so.end_at_rest = options.end_at_rest;
   if (!options.converge) so.convergence_tolerance = 0.0;
   so.num_threads = 1;  // the rows are the parallel work
   so.seed = options.seed;
@@ -548,7 +549,8 @@ ExperimentResult run_experiment(const ExperimentInput& input,
           (options.replan_iterations > 0 ? std::to_string(options.replan_iterations)
                                          : std::string("same")) +
           ", seed timing: " + to_string(options.seed_timing) +
-          (options.converge ? ", early stop on convergence" : ", no early stop"),
+          (options.converge ? ", early stop on convergence" : ", no early stop") +
+          (options.end_at_rest ? ", free end at rest" : ", free end (original's)"),
       std::string("re-planning rows: ") + (options.replan_rows ? "yes" : "no"),
       "methods: " + method_list,
   };

@@ -61,7 +61,7 @@ GoalSetProjection::GoalSetProjection(const HumanModel& model,
                                      const TrajectoryMetric& metric,
                                      GoalSetOptions options)
     : model_(&model), column_(metric.last_column()), options_(options) {
-  check_argument(metric.end() == EndCondition::free,
+  check_argument(metric.end() != EndCondition::fixed,
                  "GoalSetProjection: the metric has a fixed end; the goal set needs a free end");
   options_.validate();
   column_max_ = column_.cwiseAbs().maxCoeff();

@@ -11,7 +11,17 @@ std::string to_string(SmoothnessOrder order) {
   return order == SmoothnessOrder::acceleration ? "acceleration" : "jerk";
 }
 
-std::string to_string(EndCondition end) { return end == EndCondition::free ? "free" : "fixed"; }
+std::string to_string(EndCondition end) {
+  switch (end) {
+    case EndCondition::free:
+      return "free";
+    case EndCondition::fixed:
+      return "fixed";
+    case EndCondition::free_at_rest:
+      return "free-at-rest";
+  }
+  return "unknown";
+}
 
 std::string to_string(HeldEnd held) {
   return held == HeldEnd::at_rest ? "at-rest" : "free-velocity";
@@ -95,6 +105,31 @@ BandMatrix finite_difference_precision(int num_variables,
   return r;
 }
 
+BandMatrix resting_end_precision(int num_variables, SmoothnessOrder order) {
+  check_argument(num_variables > 0, "resting_end_precision(): num_variables = ", num_variables,
+                 ", expected > 0");
+  const Vector s = finite_difference_stencil(order);
+  const int taps = int(s.size()), n = num_variables;
+  // Rows of K: placements starting at st (positions st … st + taps − 1); a position < 0 is the
+  // held start (0), one ≥ n − 1 is the last variable. Placements with every position ≥ n − 1 are
+  // constant and vanish, since the stencil sums to 0.
+  Matrix r = Matrix::Zero(n, n);
+  Vector row(n);
+  for (int st = -(taps - 1); st < n - 1; ++st) {
+    row.setZero();
+    for (int j = 0; j < taps; ++j) {
+      const int pos = st + j;
+      if (pos >= 0) row[std::min(pos, n - 1)] += s[j];
+    }
+    r.noalias() += row * row.transpose();
+  }
+  BandMatrix band(n, std::min(taps - 1, n - 1));
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k <= band.bandwidth && j + k < n; ++k) band.lower(k, j) = r(j + k, j);
+  }
+  return band;
+}
+
 TrajectoryMetric::TrajectoryMetric(
     int num_waypoints, SmoothnessOrder order, EndCondition end, int free_offset, HeldEnd held)
     : num_waypoints_(num_waypoints),
@@ -107,12 +142,17 @@ TrajectoryMetric::TrajectoryMetric(
   check_argument(free_offset >= 0, "TrajectoryMetric: free_offset = ", free_offset,
                  ", expected >= 0");
   check_argument(end == EndCondition::free || free_offset == 0,
-                 "TrajectoryMetric: free_offset = ", free_offset,
-                 " with a fixed end; a fixed end takes no free offset");
-  num_free_ = end == EndCondition::free ? num_waypoints - 1 : num_waypoints - 2;
+                 "TrajectoryMetric: free_offset = ", free_offset, " with a ", to_string(end),
+                 " end; only a free end takes a free offset");
+  const bool resting = end == EndCondition::free_at_rest;
+  check_argument(!resting || held == HeldEnd::at_rest,
+                 "TrajectoryMetric: a free end at rest needs a start at rest (HeldEnd::at_rest)");
+  num_free_ = end == EndCondition::fixed ? num_waypoints - 2 : num_waypoints - 1;
   const int n = num_free_ + free_offset_;
-  const BandMatrix r = finite_difference_precision(
-      n, order, held, end == EndCondition::fixed ? held : HeldEnd::at_rest);
+  const BandMatrix r =
+      resting ? resting_end_precision(n, order)
+              : finite_difference_precision(n, order, held,
+                                            end == EndCondition::fixed ? held : HeldEnd::at_rest);
   bandwidth_ = r.bandwidth;
   const int b = bandwidth_;
 
@@ -142,11 +182,13 @@ TrajectoryMetric::TrajectoryMetric(
       precision_.lower(i - j, j) = s;
     }
   }
-  fixed_end_ = finite_difference_precision(num_free_, order, held,
-                                           end == EndCondition::fixed ? held : HeldEnd::at_rest);
+  fixed_end_ =
+      resting ? r
+              : finite_difference_precision(num_free_, order, held,
+                                            end == EndCondition::fixed ? held : HeldEnd::at_rest);
 
   last_column_ = Vector::Zero(num_waypoints_);
-  if (end_ == EndCondition::free) {
+  if (end_ != EndCondition::fixed) {
     Matrix unit = Matrix::Zero(1, num_waypoints_);
     unit(0, num_waypoints_ - 1) = 1.0;
     apply_covariance(unit);

@@ -15,6 +15,10 @@ namespace {
 
 TrajectoryMetric make_metric(const StompOptions& o) {
   o.validate();
+  if (o.goal_set && o.end_at_rest) {
+    return TrajectoryMetric(o.num_waypoints, SmoothnessOrder::acceleration,
+                            EndCondition::free_at_rest, 0, o.held_end);
+  }
   if (o.goal_set) return TrajectoryMetric::stomp(o.num_waypoints, o.free_end_ratio, o.held_end);
   return TrajectoryMetric(o.num_waypoints, SmoothnessOrder::acceleration, EndCondition::fixed, 0,
                           o.held_end);

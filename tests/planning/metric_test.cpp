@@ -158,6 +158,41 @@ TEST(Metric, FreeVelocityEndLetsTheNoiseChangeTheEndVelocity) {
 // Reference §4.1 quotes √diag Σ of the original's STOMP metric (acceleration, free_end_ratio 2.7,
 // N = 100) at waypoints 25/50/75/99: 57/106/116/84. Ours holds waypoint 0 exactly (the original
 // left it nearly held, √Σ₀₀ = 0.85), which changes the rest by far less than the tolerance.
+// A free end at rest: R is the acceleration energy of the waypoints extended by the held start
+// before and by copies of the last waypoint after (built here by explicit padding, independently
+// of the library's construction); the noise then ends with zero slope while its end still moves.
+TEST(Metric, RestingEndPrecisionIsKtKOfTheRestingExtension) {
+  const int n = 30, pad = 6;
+  for (SmoothnessOrder order : {SmoothnessOrder::acceleration, SmoothnessOrder::jerk}) {
+    // Extension E: (pad zeros | variables | pad copies of the last) from the n variables.
+    Matrix e = Matrix::Zero(pad + n + pad, n);
+    for (int i = 0; i < n; ++i) e(pad + i, i) = 1.0;
+    for (int i = 0; i < pad; ++i) e(pad + n + i, n - 1) = 1.0;
+    // Placements past the extension would see zeros there, not rest: keep those inside it.
+    const Matrix k = finite_difference_matrix(int(e.rows()), order).topRows(e.rows()) * e;
+    const Matrix r = resting_end_precision(n, order).dense();
+    EXPECT_LT((k.transpose() * k - r).cwiseAbs().maxCoeff(), kTol) << to_string(order);
+    const Eigen::SelfAdjointEigenSolver<Matrix> eig(r);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << to_string(order);
+  }
+  const TrajectoryMetric rest(100, SmoothnessOrder::acceleration, EndCondition::free_at_rest);
+  const TrajectoryMetric stomp = TrajectoryMetric::stomp(100);
+  for (const TrajectoryMetric* m : {&rest, &stomp}) {
+    const Matrix sigma = m->covariance();
+    // Standard deviation of the last step relative to that of the end position.
+    const double last_step = std::sqrt(sigma(99, 99) - 2 * sigma(98, 99) + sigma(98, 98));
+    const double end = std::sqrt(sigma(99, 99));
+    if (m == &rest) {
+      EXPECT_LT(last_step, 0.01 * end);
+      EXPECT_GT(end, 0.5 * std::sqrt(sigma(50, 50)));  // the end still moves
+    } else {
+      EXPECT_GT(last_step, 0.01 * end);  // the original's free end keeps a slope
+    }
+  }
+  EXPECT_THROW(TrajectoryMetric(100, SmoothnessOrder::acceleration, EndCondition::free_at_rest, 5),
+               std::invalid_argument);
+}
+
 TEST(Metric, StompMagnitudesAgreeWithReference) {
   const TrajectoryMetric m = TrajectoryMetric::stomp(100);
   EXPECT_EQ(m.free_offset(), 37);

@@ -180,6 +180,27 @@ TEST_F(StompRealReach, ReachesTheGoalWithinLimitsAndBestCostNeverIncreases) {
   EXPECT_LT(r.cost, r.cost_history.front());  // improves on the seed
 }
 
+// With end_at_rest the noise, the updates and the goal-set projection all reach the free end with
+// zero slope, and the seed ends at rest: the plan arrives at the goal and stops there (its last
+// step is a small fraction of its largest), while the original's free end keeps a slope.
+TEST_F(StompRealReach, FreeEndAtRestStopsAtTheGoal) {
+  auto last_step_ratio = [](const Trajectory& t) {
+    const Matrix steps = t.positions.rightCols(99) - t.positions.leftCols(99);
+    return steps.col(98).norm() / steps.colwise().norm().maxCoeff();
+  };
+  options_.end_at_rest = true;
+  const StompResult rest = GoalSetStomp(model_, options_).plan(problem_, *cost_);
+  ASSERT_TRUE(rest.usable()) << rest.brief_report();
+  EXPECT_LE(rest.goal_error, 0.01);
+  for (int i = 0; i < 100; ++i)
+    EXPECT_TRUE(limits_.contains(rest.trajectory.positions.col(i))) << i;
+  EXPECT_LT(last_step_ratio(rest.trajectory), 0.05) << rest.brief_report();
+  options_.end_at_rest = false;
+  const StompResult original = GoalSetStomp(model_, options_).plan(problem_, *cost_);
+  ASSERT_TRUE(original.usable()) << original.brief_report();
+  EXPECT_GT(last_step_ratio(original.trajectory), last_step_ratio(rest.trajectory));
+}
+
 TEST_F(StompRealReach, BitIdenticalForAnyThreadCount) {
   options_.max_iterations = 8;
   options_.num_threads = 1;

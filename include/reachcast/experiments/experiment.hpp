@@ -63,6 +63,7 @@ struct ExperimentOptions {
   int replan_iterations = 0;  ///< iterations of the re-plans after the first (0 = max_iterations)
   bool replan_rows = true;    ///< also the re-planning rows of the STOMP methods
   SeedTiming seed_timing = StompOptions{}.seed_timing;  ///< timing of the first plan's seed
+  bool end_at_rest = StompOptions{}.end_at_rest;        ///< StompOptions::end_at_rest
   std::vector<std::string> methods = default_methods();
   /// Weights files to use instead of learning (single plans / re-planning); empty = learn them.
   /// Lets several experiments share one learning, e.g. to compare planner options.

@@ -29,7 +29,10 @@ enum class SmoothnessOrder { acceleration, jerk };
 std::string to_string(SmoothnessOrder order);
 
 /// Whether the last waypoint is free (goal set) or held like the start (classic STOMP).
-enum class EndCondition { free, fixed };
+/// free_at_rest: free, and the trajectory rests after it (the values past the end equal the last
+/// waypoint), so noise and updates reach the end with zero slope: the end moves on the goal set
+/// while the motion still stops there, as people's reaches do (no free offset).
+enum class EndCondition { free, fixed, free_at_rest };
 std::string to_string(EndCondition end);
 
 /// How the stencil meets a held end (waypoint 0, and the last waypoint with EndCondition::fixed).
@@ -61,6 +64,10 @@ BandMatrix finite_difference_precision(int num_variables,
                                        SmoothnessOrder order,
                                        HeldEnd first = HeldEnd::at_rest,
                                        HeldEnd last = HeldEnd::at_rest);
+
+/// R for `num_variables` variables after a held, resting start whose values past the last one
+/// equal the last one (the stencil's every placement that touches a variable before the last).
+BandMatrix resting_end_precision(int num_variables, SmoothnessOrder order);
 
 /// Free-end metric of trajectories of N waypoints, identical for every DoF. Immutable after
 /// construction and shareable between threads.

@@ -67,6 +67,12 @@ struct StompOptions {
   /// (minimum-jerk) seed already starts and ends at rest, as people do, and a re-planned start
   /// keeps the velocity of the motion so far.
   HeldEnd held_end = HeldEnd::at_rest;
+  /// Goal set only: the free end rests (EndCondition::free_at_rest) instead of continuing into
+  /// free_end_ratio's extra variables. With the original's free end, rollouts and updates move the
+  /// end with a slope, and the goal-set projection pulls it back: the predicted palm then arrives
+  /// at the goal still moving (median 0.23 m/s over the last 0.05 s on the 58/15 T-RO split,
+  /// against 0.08 m/s for the recordings).
+  bool end_at_rest = false;
   /// Weight rollouts by cost-to-go Σ_{j≥i} c_j (STOMP/PI²) rather than by the waypoint's cost.
   bool use_cost_to_go = true;
   /// Converged when the best cost improved by less than convergence_tolerance (relative) over the
