@@ -10,9 +10,10 @@ namespace reachcast {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kPad = 3;
-constexpr double kDistanceCutoff = 0.8;  // metres, distance map of the reference  // padding on
-                                         // each side: half the 7-point jerk stencil
+constexpr int kPad = 3;                  // padding on each side: half the 7-point jerk stencil
+constexpr double kDistanceCutoff = 0.8;  // metres, distance map of the reference
+// Rounding margin (m) of the broad phase's bounding spheres: keeps them conservative.
+constexpr double kBoundMargin = 1e-9;
 
 const char* const kPointNames[4] = {"pelvis", "wrist", "elbow", "shoulder"};
 
@@ -236,6 +237,11 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
   const int first_hand = ws.layout.first_hand();
   const int segment_begin[3] = {0, ws.layout.upper_arm, first_hand};
   const int segment_end[3] = {ws.layout.upper_arm, first_hand, ws.layout.total()};
+  // Segment s of the arm runs from joint centre segment_from[s] to segment_to[s] (arm_spheres).
+  const Point segment_from[3] = {Point::shoulder, Point::elbow, Point::wrist};
+  const Point segment_to[3] = {Point::elbow, Point::wrist, Point::palm};
+  const BodyDimensions& body = model.body();
+  const double segment_radius[3] = {body.upper_arm_radius, body.forearm_radius, body.hand_radius};
   const double last_time = double(n - 1) * dt;
   const double window =
       context.contact.window * (1.0 + 1e-12) + 1e-12;  // waypoints exactly at the edge count
@@ -280,23 +286,24 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
       }
     }
     if (obstacles) {
-      arm_spheres(model, ws.layout, ws.fk, ws.spheres.data());
       const bool in_window = contact_rule && last_time - double(i) * dt <= window;
+      bool spheres_placed = false;  // arm spheres are placed only for segments near a collider
       double waypoint_sum = 0.0;
       for (int s = 0; s < 3; ++s) {
         const int begin = segment_begin[s], end = segment_end[s];
         if (begin >= end) continue;
-        // Bounding sphere of the segment's spheres (one square root per segment).
-        const Vector3 centre = 0.5 * (ws.spheres[begin].centre + ws.spheres[end - 1].centre);
-        double far2 = 0.0, largest = 0.0;
-        for (int j = begin; j < end; ++j) {
-          far2 = std::max(far2, (ws.spheres[j].centre - centre).squaredNorm());
-          largest = std::max(largest, ws.spheres[j].radius);
-        }
-        const double radius = std::sqrt(far2) + largest;
+        // Bounding sphere of the segment's spheres, from the segment's end points: the spheres
+        // lie on the segment with the segment's radius, so the midpoint's ball of half the
+        // length plus that radius (plus a rounding margin) contains them all.
+        const Vector3& from = ws.fk.point(segment_from[s]);
+        const Vector3& to = ws.fk.point(segment_to[s]);
+        const Vector3 centre = 0.5 * (from + to);
+        const double radius = 0.5 * (to - from).norm() + segment_radius[s] + kBoundMargin;
         // Broad phase: bounding spheres, then the exact signed distance s_c of the segment's
         // centre. Signed distances are 1-Lipschitz, so a sphere at distance o from the centre
         // has clearance ≥ s_c − o − r: segments and spheres that cannot come within ε skip.
+        // Skipping is exact: a skipped collider's distance is ≥ ε (potential 0) or not below the
+        // clearance found, so the clearance is the minimum over all colliders either way.
         ws.active.clear();
         ws.active_distance.clear();
         const bool skip_goal = in_window && s == 2;
@@ -311,6 +318,10 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
           ws.active_distance.push_back(sd);
         }
         if (ws.active.empty()) continue;
+        if (!spheres_placed) {
+          arm_spheres(model, ws.layout, ws.fk, ws.spheres.data());
+          spheres_placed = true;
+        }
         for (int j = begin; j < end; ++j) {
           const Sphere& sphere = ws.spheres[j];
           const double offset = (sphere.centre - centre).norm() + sphere.radius;
