@@ -234,6 +234,25 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
   const auto& pdofs = posture_dofs();
   const auto& dpoints = distance_points();
   const Configuration& rest = model.resting_posture();
+  // Per-feature sums and weights of the distance and posture terms in locals (phi may alias
+  // anything, so accumulating in it would reload and store on every waypoint); each sum runs
+  // over the waypoints in the same order as before.
+  double distance_sum[kNumDistanceFeatures] = {}, distance_weight[kNumDistanceFeatures] = {};
+  Vector3 partner_points[4];
+  if (distances) {
+    for (int k = 0; k < kNumDistanceFeatures; ++k) distance_weight[k] = w(distance_ + k);
+    for (int b = 0; b < 4; ++b) partner_points[b] = ws.partner_fk.point(dpoints[b]);
+  }
+  double posture_sum[kNumPostureFeatures] = {}, posture_weight[kNumPostureFeatures] = {};
+  double posture_rest[kNumPostureFeatures] = {};
+  bool posture_circular[kNumPostureFeatures] = {};
+  if (posture_ >= 0) {
+    for (int m = 0; m < kNumPostureFeatures; ++m) {
+      posture_weight[m] = w(posture_ + m);
+      posture_rest[m] = rest[pdofs[m]];
+      posture_circular[m] = model.is_circular(pdofs[m]);
+    }
+  }
   const int first_hand = ws.layout.first_hand();
   const int segment_begin[3] = {0, ws.layout.upper_arm, first_hand};
   const int segment_end[3] = {ws.layout.upper_arm, first_hand, ws.layout.total()};
@@ -266,23 +285,23 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
       for (int a = 0; a < 4; ++a) {
         const Vector3& xa = ws.fk.point(dpoints[a]);
         for (int b = 0; b < 4; ++b) {
-          const double d2 = (xa - ws.partner_fk.point(dpoints[b])).squaredNorm();
+          const double d2 = (xa - partner_points[b]).squaredNorm();
           if (d2 >= kDistanceCutoff * kDistanceCutoff) continue;
           const double value = distance_potential(std::sqrt(d2)) * dt;
-          const int k = distance_ + 4 * a + b;
-          phi[k] += value;
-          cost += w(k) * value;
+          const int k = 4 * a + b;
+          distance_sum[k] += value;
+          cost += distance_weight[k] * value;
         }
       }
     }
     if (posture_ >= 0) {
       for (int m = 0; m < kNumPostureFeatures; ++m) {
-        const int d = pdofs[m];
+        const double qd = q(pdofs[m], i);
         const double diff =
-            model.is_circular(d) ? wrapped_difference(q(d, i), rest[d]) : q(d, i) - rest[d];
+            posture_circular[m] ? wrapped_difference(qd, posture_rest[m]) : qd - posture_rest[m];
         const double value = std::abs(diff) * dt;
-        phi[posture_ + m] += value;
-        cost += w(posture_ + m) * value;
+        posture_sum[m] += value;
+        cost += posture_weight[m] * value;
       }
     }
     if (obstacles) {
@@ -344,6 +363,12 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
     if (per_waypoint) per_waypoint[i] = cost;
   }
   if (obstacle_ >= 0) phi[obstacle_] = obstacle_sum;
+  if (distances) {
+    for (int k = 0; k < kNumDistanceFeatures; ++k) phi[distance_ + k] = distance_sum[k];
+  }
+  if (posture_ >= 0) {
+    for (int m = 0; m < kNumPostureFeatures; ++m) phi[posture_ + m] = posture_sum[m];
+  }
 
   double total = 0.0;
   if (per_waypoint) {
