@@ -24,6 +24,36 @@ inline double wrapped_difference(double a, double b) {
   return d;
 }
 
+// Smoothness sums of a Rows × (n + 2·kPad) column-major block p (column stride `stride`,
+// column kPad + i = waypoint i), unscaled: out[0] = Σ_{i<N−1} ‖p[i+1] − p[i]‖², then
+// Σ_i ‖v_i‖², Σ_i ‖a_i‖², Σ_i ‖j_i‖² of the stencils without their dt factors. One pass over
+// the columns; the sums are kept per row (vectorisable) and added up over the rows at the end,
+// a fixed order, so results are deterministic (they differ from a plain Eigen squaredNorm by
+// reassociation only).
+template <int Rows>
+void stencil_sums(const double* p, Index stride, Index n, double out[4]) {
+  double len[Rows] = {}, vel[Rows] = {}, acc[Rows] = {}, jerk[Rows] = {};
+  for (Index i = 0; i < n; ++i) {
+    const double* c = p + i * stride;  // columns i .. i + 6: p[i−3] .. p[i+3]
+    for (int r = 0; r < Rows; ++r) {
+      const double m3 = c[r], m2 = c[stride + r], m1 = c[2 * stride + r], z = c[3 * stride + r],
+                   p1 = c[4 * stride + r], p2 = c[5 * stride + r], p3 = c[6 * stride + r];
+      // For i = N − 1, p1 is the padding copy of z: the increment is exactly 0.
+      const double d = p1 - z, v = p1 - m1, a = m2 - m1 - p1 + p2, j = m1 + m2 - m3 - p1 - p2 + p3;
+      len[r] += d * d;
+      vel[r] += v * v;
+      acc[r] += a * a;
+      jerk[r] += j * j;
+    }
+  }
+  out[0] = out[1] = out[2] = out[3] = 0.0;
+  for (int r = 0; r < Rows; ++r) {
+    out[0] += len[r];
+    out[1] += vel[r];
+    out[2] += acc[r];
+    out[3] += jerk[r];
+  }
+}
 }  // namespace
 
 void FeatureSetOptions::validate() const {
@@ -392,26 +422,24 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
     const double c_vel = inv_dt / 4.0;                    // dt / (2dt)²
     const double c_acc = inv_dt * inv_dt * inv_dt / 9.0;  // dt / (3dt²)²
     const double c_jerk = c_acc * inv_dt * inv_dt / 4.0;  // dt / (6dt³)²
-    auto stencils = [&](const auto& p, double* out) {
-      // p: rows × padded_cols block; column kPad + i is waypoint i.
-      const auto m2 = p.middleCols(1, n), m1 = p.middleCols(2, n), p1 = p.middleCols(4, n),
-                 p2 = p.middleCols(5, n);
-      out[0] = (p1 - m1).squaredNorm() * c_vel;
-      out[1] = (m2 - m1 - p1 + p2).squaredNorm() * c_acc;
-      out[2] = (m1 + m2 - p.middleCols(0, n) - p1 - p2 + p.middleCols(6, n)).squaredNorm() * c_jerk;
-    };
-    const auto cfg = ws.padded.leftCols(padded_cols);
-    const auto wrist = ws.points.block(3 * int(Point::wrist), 0, 3, padded_cols);
     double s[kNumSmoothnessFeatures] = {};
+    double cfg_sums[4], wrist_sums[4];
+    stencil_sums<kNumDof>(ws.padded.data(), ws.padded.rows(), n, cfg_sums);
+    stencil_sums<3>(ws.points.data() + 3 * int(Point::wrist), ws.points.rows(), n, wrist_sums);
+    s[0] = cfg_sums[0];
+    s[1] = cfg_sums[1] * c_vel;
+    s[2] = cfg_sums[2] * c_acc;
+    s[3] = cfg_sums[3] * c_jerk;
     if (n > 1) {
-      s[0] = (cfg.middleCols(kPad + 1, n - 1) - cfg.middleCols(kPad, n - 1)).squaredNorm();
+      const auto wrist = ws.points.block(3 * int(Point::wrist), 0, 3, padded_cols);
       s[4] = (wrist.middleCols(kPad + 1, n - 1) - wrist.middleCols(kPad, n - 1))
                  .colwise()
                  .norm()
                  .sum();
     }
-    stencils(cfg, s + 1);
-    stencils(wrist, s + 5);
+    s[5] = wrist_sums[1] * c_vel;
+    s[6] = wrist_sums[2] * c_acc;
+    s[7] = wrist_sums[3] * c_jerk;
     double smooth_cost = 0.0;
     for (int k = 0; k < kNumSmoothnessFeatures; ++k) {
       phi[smoothness_ + k] = s[k];
