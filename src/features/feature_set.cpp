@@ -138,6 +138,7 @@ FeatureWorkspace FeatureSet::make_workspace(Index num_waypoints) const {
   ws.points.resize(3 * kNumPoints, num_waypoints + 2 * kPad);
   ws.spheres.reserve(64);
   ws.colliders.reserve(64);
+  ws.near.reserve(64);
   ws.active.reserve(64);
   ws.active_distance.reserve(64);
   return ws;
@@ -291,6 +292,8 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
   const Point segment_to[3] = {Point::elbow, Point::wrist, Point::palm};
   const BodyDimensions& body = model.body();
   const double segment_radius[3] = {body.upper_arm_radius, body.forearm_radius, body.hand_radius};
+  const double largest_segment_radius =
+      std::max({segment_radius[0], segment_radius[1], segment_radius[2]});
   const double last_time = double(n - 1) * dt;
   const double window =
       context.contact.window * (1.0 + 1e-12) + 1e-12;  // waypoints exactly at the edge count
@@ -338,7 +341,28 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
       const bool in_window = contact_rule && last_time - double(i) * dt <= window;
       bool spheres_placed = false;  // arm spheres are placed only for segments near a collider
       double waypoint_sum = 0.0;
-      for (int s = 0; s < 3; ++s) {
+      // Arm-level broad phase: a ball around the four joint centres of the arm contains the
+      // segments, so the ball grown by the largest sphere radius contains every arm sphere;
+      // colliders whose bounding sphere is farther than ε from it are skipped for all segments.
+      const Vector3* joints[4] = {&ws.fk.point(Point::shoulder), &ws.fk.point(Point::elbow),
+                                  &ws.fk.point(Point::wrist), &ws.fk.point(Point::palm)};
+      Vector3 low = *joints[0], high = *joints[0];
+      for (int k = 1; k < 4; ++k) {
+        low = low.cwiseMin(*joints[k]);
+        high = high.cwiseMax(*joints[k]);
+      }
+      const Vector3 arm_centre = 0.5 * (low + high);
+      double arm_far2 = 0.0;
+      for (const Vector3* x : joints)
+        arm_far2 = std::max(arm_far2, (*x - arm_centre).squaredNorm());
+      const double arm_radius = std::sqrt(arm_far2) + largest_segment_radius + kBoundMargin;
+      ws.near.clear();
+      for (int c = 0; c < int(ws.colliders.size()); ++c) {
+        const auto& col = ws.colliders[c];
+        const double reach = arm_radius + col.bound + eps;
+        if ((arm_centre - col.centre).squaredNorm() < reach * reach) ws.near.push_back(c);
+      }
+      for (int s = 0; s < 3 && !ws.near.empty(); ++s) {
         const int begin = segment_begin[s], end = segment_end[s];
         if (begin >= end) continue;
         // Bounding sphere of the segment's spheres, from the segment's end points: the spheres
@@ -356,7 +380,7 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
         ws.active.clear();
         ws.active_distance.clear();
         const bool skip_goal = in_window && s == 2;
-        for (int c = 0; c < int(ws.colliders.size()); ++c) {
+        for (const int c : ws.near) {
           const auto& col = ws.colliders[c];
           if (skip_goal && col.obstacle == context.goal_obstacle) continue;
           const double reach = radius + col.bound + eps;

@@ -84,6 +84,7 @@ struct FeatureWorkspace {
     int capsule = -1;
   };
   std::vector<Collider> colliders;
+  std::vector<int> near;                ///< colliders near the current waypoint's arm
   std::vector<int> active;              ///< colliders near the current arm segment
   std::vector<double> active_distance;  ///< their signed distance at the segment's centre
   PartnerBody partner_body;
