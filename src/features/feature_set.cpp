@@ -10,9 +10,10 @@ namespace reachcast {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kPad = 3;
-constexpr double kDistanceCutoff = 0.8;  // metres, distance map of the reference  // padding on
-                                         // each side: half the 7-point jerk stencil
+constexpr int kPad = 3;                  // padding on each side: half the 7-point jerk stencil
+constexpr double kDistanceCutoff = 0.8;  // metres, distance map of the reference
+// Rounding margin (m) of the broad phase's bounding spheres: keeps them conservative.
+constexpr double kBoundMargin = 1e-9;
 
 const char* const kPointNames[4] = {"pelvis", "wrist", "elbow", "shoulder"};
 
@@ -23,6 +24,36 @@ inline double wrapped_difference(double a, double b) {
   return d;
 }
 
+// Smoothness sums of a Rows × (n + 2·kPad) column-major block p (column stride `stride`,
+// column kPad + i = waypoint i), unscaled: out[0] = Σ_{i<N−1} ‖p[i+1] − p[i]‖², then
+// Σ_i ‖v_i‖², Σ_i ‖a_i‖², Σ_i ‖j_i‖² of the stencils without their dt factors. One pass over
+// the columns; the sums are kept per row (vectorisable) and added up over the rows at the end,
+// a fixed order, so results are deterministic (they differ from a plain Eigen squaredNorm by
+// reassociation only).
+template <int Rows>
+void stencil_sums(const double* p, Index stride, Index n, double out[4]) {
+  double len[Rows] = {}, vel[Rows] = {}, acc[Rows] = {}, jerk[Rows] = {};
+  for (Index i = 0; i < n; ++i) {
+    const double* c = p + i * stride;  // columns i .. i + 6: p[i−3] .. p[i+3]
+    for (int r = 0; r < Rows; ++r) {
+      const double m3 = c[r], m2 = c[stride + r], m1 = c[2 * stride + r], z = c[3 * stride + r],
+                   p1 = c[4 * stride + r], p2 = c[5 * stride + r], p3 = c[6 * stride + r];
+      // For i = N − 1, p1 is the padding copy of z: the increment is exactly 0.
+      const double d = p1 - z, v = p1 - m1, a = m2 - m1 - p1 + p2, j = m1 + m2 - m3 - p1 - p2 + p3;
+      len[r] += d * d;
+      vel[r] += v * v;
+      acc[r] += a * a;
+      jerk[r] += j * j;
+    }
+  }
+  out[0] = out[1] = out[2] = out[3] = 0.0;
+  for (int r = 0; r < Rows; ++r) {
+    out[0] += len[r];
+    out[1] += vel[r];
+    out[2] += acc[r];
+    out[3] += jerk[r];
+  }
+}
 }  // namespace
 
 void FeatureSetOptions::validate() const {
@@ -107,6 +138,7 @@ FeatureWorkspace FeatureSet::make_workspace(Index num_waypoints) const {
   ws.points.resize(3 * kNumPoints, num_waypoints + 2 * kPad);
   ws.spheres.reserve(64);
   ws.colliders.reserve(64);
+  ws.near.reserve(64);
   ws.active.reserve(64);
   ws.active_distance.reserve(64);
   return ws;
@@ -233,9 +265,35 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
   const auto& pdofs = posture_dofs();
   const auto& dpoints = distance_points();
   const Configuration& rest = model.resting_posture();
+  // Per-feature sums and weights of the distance and posture terms in locals (phi may alias
+  // anything, so accumulating in it would reload and store on every waypoint); each sum runs
+  // over the waypoints in the same order as before.
+  double distance_sum[kNumDistanceFeatures] = {}, distance_weight[kNumDistanceFeatures] = {};
+  Vector3 partner_points[4];
+  if (distances) {
+    for (int k = 0; k < kNumDistanceFeatures; ++k) distance_weight[k] = w(distance_ + k);
+    for (int b = 0; b < 4; ++b) partner_points[b] = ws.partner_fk.point(dpoints[b]);
+  }
+  double posture_sum[kNumPostureFeatures] = {}, posture_weight[kNumPostureFeatures] = {};
+  double posture_rest[kNumPostureFeatures] = {};
+  bool posture_circular[kNumPostureFeatures] = {};
+  if (posture_ >= 0) {
+    for (int m = 0; m < kNumPostureFeatures; ++m) {
+      posture_weight[m] = w(posture_ + m);
+      posture_rest[m] = rest[pdofs[m]];
+      posture_circular[m] = model.is_circular(pdofs[m]);
+    }
+  }
   const int first_hand = ws.layout.first_hand();
   const int segment_begin[3] = {0, ws.layout.upper_arm, first_hand};
   const int segment_end[3] = {ws.layout.upper_arm, first_hand, ws.layout.total()};
+  // Segment s of the arm runs from joint centre segment_from[s] to segment_to[s] (arm_spheres).
+  const Point segment_from[3] = {Point::shoulder, Point::elbow, Point::wrist};
+  const Point segment_to[3] = {Point::elbow, Point::wrist, Point::palm};
+  const BodyDimensions& body = model.body();
+  const double segment_radius[3] = {body.upper_arm_radius, body.forearm_radius, body.hand_radius};
+  const double largest_segment_radius =
+      std::max({segment_radius[0], segment_radius[1], segment_radius[2]});
   const double last_time = double(n - 1) * dt;
   const double window =
       context.contact.window * (1.0 + 1e-12) + 1e-12;  // waypoints exactly at the edge count
@@ -260,47 +318,69 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
       for (int a = 0; a < 4; ++a) {
         const Vector3& xa = ws.fk.point(dpoints[a]);
         for (int b = 0; b < 4; ++b) {
-          const double d2 = (xa - ws.partner_fk.point(dpoints[b])).squaredNorm();
+          const double d2 = (xa - partner_points[b]).squaredNorm();
           if (d2 >= kDistanceCutoff * kDistanceCutoff) continue;
           const double value = distance_potential(std::sqrt(d2)) * dt;
-          const int k = distance_ + 4 * a + b;
-          phi[k] += value;
-          cost += w(k) * value;
+          const int k = 4 * a + b;
+          distance_sum[k] += value;
+          cost += distance_weight[k] * value;
         }
       }
     }
     if (posture_ >= 0) {
       for (int m = 0; m < kNumPostureFeatures; ++m) {
-        const int d = pdofs[m];
+        const double qd = q(pdofs[m], i);
         const double diff =
-            model.is_circular(d) ? wrapped_difference(q(d, i), rest[d]) : q(d, i) - rest[d];
+            posture_circular[m] ? wrapped_difference(qd, posture_rest[m]) : qd - posture_rest[m];
         const double value = std::abs(diff) * dt;
-        phi[posture_ + m] += value;
-        cost += w(posture_ + m) * value;
+        posture_sum[m] += value;
+        cost += posture_weight[m] * value;
       }
     }
     if (obstacles) {
-      arm_spheres(model, ws.layout, ws.fk, ws.spheres.data());
       const bool in_window = contact_rule && last_time - double(i) * dt <= window;
+      bool spheres_placed = false;  // arm spheres are placed only for segments near a collider
       double waypoint_sum = 0.0;
-      for (int s = 0; s < 3; ++s) {
+      // Arm-level broad phase: a ball around the four joint centres of the arm contains the
+      // segments, so the ball grown by the largest sphere radius contains every arm sphere;
+      // colliders whose bounding sphere is farther than ε from it are skipped for all segments.
+      const Vector3* joints[4] = {&ws.fk.point(Point::shoulder), &ws.fk.point(Point::elbow),
+                                  &ws.fk.point(Point::wrist), &ws.fk.point(Point::palm)};
+      Vector3 low = *joints[0], high = *joints[0];
+      for (int k = 1; k < 4; ++k) {
+        low = low.cwiseMin(*joints[k]);
+        high = high.cwiseMax(*joints[k]);
+      }
+      const Vector3 arm_centre = 0.5 * (low + high);
+      double arm_far2 = 0.0;
+      for (const Vector3* x : joints)
+        arm_far2 = std::max(arm_far2, (*x - arm_centre).squaredNorm());
+      const double arm_radius = std::sqrt(arm_far2) + largest_segment_radius + kBoundMargin;
+      ws.near.clear();
+      for (int c = 0; c < int(ws.colliders.size()); ++c) {
+        const auto& col = ws.colliders[c];
+        const double reach = arm_radius + col.bound + eps;
+        if ((arm_centre - col.centre).squaredNorm() < reach * reach) ws.near.push_back(c);
+      }
+      for (int s = 0; s < 3 && !ws.near.empty(); ++s) {
         const int begin = segment_begin[s], end = segment_end[s];
         if (begin >= end) continue;
-        // Bounding sphere of the segment's spheres (one square root per segment).
-        const Vector3 centre = 0.5 * (ws.spheres[begin].centre + ws.spheres[end - 1].centre);
-        double far2 = 0.0, largest = 0.0;
-        for (int j = begin; j < end; ++j) {
-          far2 = std::max(far2, (ws.spheres[j].centre - centre).squaredNorm());
-          largest = std::max(largest, ws.spheres[j].radius);
-        }
-        const double radius = std::sqrt(far2) + largest;
+        // Bounding sphere of the segment's spheres, from the segment's end points: the spheres
+        // lie on the segment with the segment's radius, so the midpoint's ball of half the
+        // length plus that radius (plus a rounding margin) contains them all.
+        const Vector3& from = ws.fk.point(segment_from[s]);
+        const Vector3& to = ws.fk.point(segment_to[s]);
+        const Vector3 centre = 0.5 * (from + to);
+        const double radius = 0.5 * (to - from).norm() + segment_radius[s] + kBoundMargin;
         // Broad phase: bounding spheres, then the exact signed distance s_c of the segment's
         // centre. Signed distances are 1-Lipschitz, so a sphere at distance o from the centre
         // has clearance ≥ s_c − o − r: segments and spheres that cannot come within ε skip.
+        // Skipping is exact: a skipped collider's distance is ≥ ε (potential 0) or not below the
+        // clearance found, so the clearance is the minimum over all colliders either way.
         ws.active.clear();
         ws.active_distance.clear();
         const bool skip_goal = in_window && s == 2;
-        for (int c = 0; c < int(ws.colliders.size()); ++c) {
+        for (const int c : ws.near) {
           const auto& col = ws.colliders[c];
           if (skip_goal && col.obstacle == context.goal_obstacle) continue;
           const double reach = radius + col.bound + eps;
@@ -311,6 +391,10 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
           ws.active_distance.push_back(sd);
         }
         if (ws.active.empty()) continue;
+        if (!spheres_placed) {
+          arm_spheres(model, ws.layout, ws.fk, ws.spheres.data());
+          spheres_placed = true;
+        }
         for (int j = begin; j < end; ++j) {
           const Sphere& sphere = ws.spheres[j];
           const double offset = (sphere.centre - centre).norm() + sphere.radius;
@@ -333,6 +417,12 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
     if (per_waypoint) per_waypoint[i] = cost;
   }
   if (obstacle_ >= 0) phi[obstacle_] = obstacle_sum;
+  if (distances) {
+    for (int k = 0; k < kNumDistanceFeatures; ++k) phi[distance_ + k] = distance_sum[k];
+  }
+  if (posture_ >= 0) {
+    for (int m = 0; m < kNumPostureFeatures; ++m) phi[posture_ + m] = posture_sum[m];
+  }
 
   double total = 0.0;
   if (per_waypoint) {
@@ -356,26 +446,24 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
     const double c_vel = inv_dt / 4.0;                    // dt / (2dt)²
     const double c_acc = inv_dt * inv_dt * inv_dt / 9.0;  // dt / (3dt²)²
     const double c_jerk = c_acc * inv_dt * inv_dt / 4.0;  // dt / (6dt³)²
-    auto stencils = [&](const auto& p, double* out) {
-      // p: rows × padded_cols block; column kPad + i is waypoint i.
-      const auto m2 = p.middleCols(1, n), m1 = p.middleCols(2, n), p1 = p.middleCols(4, n),
-                 p2 = p.middleCols(5, n);
-      out[0] = (p1 - m1).squaredNorm() * c_vel;
-      out[1] = (m2 - m1 - p1 + p2).squaredNorm() * c_acc;
-      out[2] = (m1 + m2 - p.middleCols(0, n) - p1 - p2 + p.middleCols(6, n)).squaredNorm() * c_jerk;
-    };
-    const auto cfg = ws.padded.leftCols(padded_cols);
-    const auto wrist = ws.points.block(3 * int(Point::wrist), 0, 3, padded_cols);
     double s[kNumSmoothnessFeatures] = {};
+    double cfg_sums[4], wrist_sums[4];
+    stencil_sums<kNumDof>(ws.padded.data(), ws.padded.rows(), n, cfg_sums);
+    stencil_sums<3>(ws.points.data() + 3 * int(Point::wrist), ws.points.rows(), n, wrist_sums);
+    s[0] = cfg_sums[0];
+    s[1] = cfg_sums[1] * c_vel;
+    s[2] = cfg_sums[2] * c_acc;
+    s[3] = cfg_sums[3] * c_jerk;
     if (n > 1) {
-      s[0] = (cfg.middleCols(kPad + 1, n - 1) - cfg.middleCols(kPad, n - 1)).squaredNorm();
+      const auto wrist = ws.points.block(3 * int(Point::wrist), 0, 3, padded_cols);
       s[4] = (wrist.middleCols(kPad + 1, n - 1) - wrist.middleCols(kPad, n - 1))
                  .colwise()
                  .norm()
                  .sum();
     }
-    stencils(cfg, s + 1);
-    stencils(wrist, s + 5);
+    s[5] = wrist_sums[1] * c_vel;
+    s[6] = wrist_sums[2] * c_acc;
+    s[7] = wrist_sums[3] * c_jerk;
     double smooth_cost = 0.0;
     for (int k = 0; k < kNumSmoothnessFeatures; ++k) {
       phi[smoothness_ + k] = s[k];
