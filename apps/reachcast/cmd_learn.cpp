@@ -42,7 +42,7 @@ void add_learn(CLI::App& app) {
   cmd->add_option("--sampler-sigma", args->sampler_sigma,
                   "IOC sampling noise: sigma x range/3 per DoF (the original's 1e-4)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   cmd->add_option("--seed", args->seed, "Seed of the sampler")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->capture_default_str()

@@ -2,6 +2,7 @@
 // Subcommands of the reachcast tool. Each registers itself on the CLI11 app and runs through the
 // library; errors travel as exceptions to main, which prints one line and sets the exit code.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,15 @@ JointLimits load_training(const std::string& recordings,
                           const std::string& limits_path,
                           const HumanModel& model,
                           std::vector<LoadedPair>* loaded);
+
+/// Accepts a finite number > 0 (CLI::PositiveNumber prints the largest double in its message).
+inline const CLI::Validator kPositive(
+    [](std::string& text) {
+      double v = 0;
+      const bool ok = CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v > 0;
+      return ok ? std::string() : "expected a positive number, got " + text;
+    },
+    "POSITIVE");
 
 /// The embedded data folder (data/ in the source tree), for defaults.
 std::string embedded_data_dir();

@@ -217,6 +217,17 @@ TEST(Cli, PredictRefusesBadInputAndNeedsACost) {
   expect_one_line_error(
       run("predict --recording " + quote(active) + " --weights " + quote(nan) + " -o /tmp/x.csv"),
       "w.json");
+  expect_one_line_error(run("predict --recording " + quote(active) +
+                            " --preset aggressive --seed-timing fast -o /tmp/x.csv"),
+                        "fast");
+  const auto root = testing::tro_training();
+  expect_one_line_error(
+      run("learn --recordings " + quote(root / "human_one") + " --partners " +
+          quote(root / "human_two") + " --scene x --sampler-sigma -1 -o /tmp/x.json"),
+      "--sampler-sigma");
+  expect_one_line_error(run("experiment generalization --train " + quote(root) + " --test " +
+                            quote(root) + " --weights-noreplan /nonexistent/w.json -o /tmp/x"),
+                        "/nonexistent/w.json");
 }
 
 }  // namespace
