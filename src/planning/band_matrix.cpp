@@ -17,18 +17,110 @@ Matrix BandMatrix::dense() const {
   return a;
 }
 
+namespace {
+
+// The kernels below are templates on the bandwidth: B > 0 is a compile-time bandwidth (the
+// planner's metrics have 4 and 5), so the interior columns run fixed-length loops the compiler
+// unrolls; B = 0 takes the bandwidth at run time. Every variant performs the same operations in
+// the same order as the textbook loops, so the results do not depend on the variant.
+
+// y = A x, row by row: y_i = A_ii x_i + Σ_{k=b…1} A_{i,i−k} x_{i−k} + Σ_{k=1…b} A_{i,i+k} x_{i+k},
+// summed in that order (the order of the column-oriented loop it replaces).
+template <int B>
+void band_multiply(
+    const double* data, Index stride, int n, int b_runtime, const double* x, double* y) {
+  const int b = B > 0 ? B : b_runtime;
+  for (int i = 0; i < n; ++i) {
+    double s = data[Index(i) * stride] * x[i];
+    const double* col_i = data + Index(i) * stride;
+    if (i >= b && i + b < n) {
+      for (int k = b; k >= 1; --k) s += data[Index(i - k) * stride + k] * x[i - k];
+      for (int k = 1; k <= b; ++k) s += col_i[k] * x[i + k];
+    } else {
+      for (int k = std::min(b, i); k >= 1; --k) s += data[Index(i - k) * stride + k] * x[i - k];
+      for (int k = 1; k <= b && i + k < n; ++k) s += col_i[k] * x[i + k];
+    }
+    y[i] = s;
+  }
+}
+
+template <int B>
+bool band_cholesky_kernel(double* data, Index stride, int n, int b_runtime, int first_column) {
+  const int b = B > 0 ? B : b_runtime;
+  auto at = [&](int k, int j) -> double& { return data[Index(j) * stride + k]; };
+  for (int j = std::max(first_column, 0); j < n; ++j) {
+    // Column j of L: subtract the contributions of the previous b columns.
+    double* col_j = data + Index(j) * stride;
+    double d = col_j[0];
+    if (j >= b && j + b < n) {
+      for (int k = j - b; k < j; ++k) d -= at(j - k, k) * at(j - k, k);
+      if (!(d > 0.0)) return false;
+      d = std::sqrt(d);
+      col_j[0] = d;
+      for (int r = 1; r <= b; ++r) {
+        const int i = j + r;
+        double s = col_j[r];
+        for (int k = i - b; k < j; ++k) {
+          const double* col_k = data + Index(k) * stride;
+          s -= col_k[i - k] * col_k[j - k];
+        }
+        col_j[r] = s / d;
+      }
+      continue;
+    }
+    for (int k = std::max(0, j - b); k < j; ++k) d -= at(j - k, k) * at(j - k, k);
+    if (!(d > 0.0)) return false;
+    d = std::sqrt(d);
+    col_j[0] = d;
+    for (int i = j + 1; i <= std::min(n - 1, j + b); ++i) {
+      double s = col_j[i - j];
+      for (int k = std::max(0, i - b); k < j; ++k) {
+        const double* col_k = data + Index(k) * stride;
+        s -= col_k[i - k] * col_k[j - k];
+      }
+      col_j[i - j] = s / d;
+    }
+  }
+  return true;
+}
+
+template <int B>
+void band_solve_kernel(const double* data, Index stride, int n, int b_runtime, double* x) {
+  const int b = B > 0 ? B : b_runtime;
+  for (int i = 0; i < n; ++i) {  // L y = x
+    double s = x[i];
+    if (i >= b) {
+      for (int k = i - b; k < i; ++k) s -= data[Index(k) * stride + (i - k)] * x[k];
+    } else {
+      for (int k = 0; k < i; ++k) s -= data[Index(k) * stride + (i - k)] * x[k];
+    }
+    x[i] = s / data[Index(i) * stride];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // Lᵀ z = y
+    const double* col_i = data + Index(i) * stride;
+    double s = x[i];
+    if (i + b <= n - 1) {
+      for (int k = i + 1; k <= i + b; ++k) s -= col_i[k - i] * x[k];
+    } else {
+      for (int k = i + 1; k <= n - 1; ++k) s -= col_i[k - i] * x[k];
+    }
+    x[i] = s / col_i[0];
+  }
+}
+
+}  // namespace
+
 void BandMatrix::multiply(const double* x, double* y) const {
   const int n = size();
   const Index stride = lower.rows();
   const double* data = lower.data();
-  for (int i = 0; i < n; ++i) y[i] = data[Index(i) * stride] * x[i];
-  for (int j = 0; j < n; ++j) {
-    const double* col = data + Index(j) * stride;
-    for (int k = 1; k <= bandwidth && j + k < n; ++k) {
-      const double a = col[k];
-      y[j + k] += a * x[j];
-      y[j] += a * x[j + k];
-    }
+  switch (bandwidth) {
+    case 4:
+      return band_multiply<4>(data, stride, n, 4, x, y);
+    case 5:
+      return band_multiply<5>(data, stride, n, 5, x, y);
+    default:
+      return band_multiply<0>(data, stride, n, bandwidth, x, y);
   }
 }
 
@@ -56,41 +148,27 @@ bool band_cholesky_from(Eigen::Ref<Matrix> l, int first_column) {
   const int n = int(l.cols()), b = int(l.rows()) - 1;
   const Index stride = l.outerStride();
   double* data = l.data();
-  auto at = [&](int k, int j) -> double& { return data[Index(j) * stride + k]; };
-  for (int j = std::max(first_column, 0); j < n; ++j) {
-    // Column j of L: subtract the contributions of the previous b columns.
-    double* col_j = data + Index(j) * stride;
-    double d = col_j[0];
-    for (int k = std::max(0, j - b); k < j; ++k) d -= at(j - k, k) * at(j - k, k);
-    if (!(d > 0.0)) return false;
-    d = std::sqrt(d);
-    col_j[0] = d;
-    for (int i = j + 1; i <= std::min(n - 1, j + b); ++i) {
-      double s = col_j[i - j];
-      for (int k = std::max(0, i - b); k < j; ++k) {
-        const double* col_k = data + Index(k) * stride;
-        s -= col_k[i - k] * col_k[j - k];
-      }
-      col_j[i - j] = s / d;
-    }
+  switch (b) {
+    case 4:
+      return band_cholesky_kernel<4>(data, stride, n, 4, first_column);
+    case 5:
+      return band_cholesky_kernel<5>(data, stride, n, 5, first_column);
+    default:
+      return band_cholesky_kernel<0>(data, stride, n, b, first_column);
   }
-  return true;
 }
 
 void band_cholesky_solve(const Eigen::Ref<const Matrix>& l, double* x) {
   const int n = int(l.cols()), b = int(l.rows()) - 1;
   const Index stride = l.outerStride();
   const double* data = l.data();
-  for (int i = 0; i < n; ++i) {  // L y = x
-    double s = x[i];
-    for (int k = std::max(0, i - b); k < i; ++k) s -= data[Index(k) * stride + (i - k)] * x[k];
-    x[i] = s / data[Index(i) * stride];
-  }
-  for (int i = n - 1; i >= 0; --i) {  // Lᵀ z = y
-    const double* col_i = data + Index(i) * stride;
-    double s = x[i];
-    for (int k = i + 1; k <= std::min(n - 1, i + b); ++k) s -= col_i[k - i] * x[k];
-    x[i] = s / col_i[0];
+  switch (b) {
+    case 4:
+      return band_solve_kernel<4>(data, stride, n, 4, x);
+    case 5:
+      return band_solve_kernel<5>(data, stride, n, 5, x);
+    default:
+      return band_solve_kernel<0>(data, stride, n, b, x);
   }
 }
 
