@@ -214,21 +214,52 @@ TrajectoryMetric TrajectoryMetric::ioc(int num_waypoints) {
   return TrajectoryMetric(num_waypoints, SmoothnessOrder::jerk, EndCondition::free, num_waypoints);
 }
 
+// The triangular solves run over raw column pointers, one row at a time per column: the same
+// operations in the same order as the column expressions (col −= u · other; col *= 1 / u_mm), so
+// the results are unchanged, without Eigen::Ref's per-expression overhead on 23-row columns.
 void TrajectoryMetric::solve_upper(Eigen::Ref<Matrix> v) const {
   const int b = bandwidth_;
+  const Index rows = v.rows(), stride = v.outerStride();
+  double* data = v.data();
   for (int m = num_free_ - 1; m >= 0; --m) {
-    auto col = v.col(m + 1);
-    for (int k = 1; k <= b && m + k < num_free_; ++k) col -= upper_(k, m) * v.col(m + 1 + k);
-    col *= inverse_diagonal_[m];
+    double* col = data + Index(m + 1) * stride;
+    for (int k = 1; k <= b && m + k < num_free_; ++k) {
+      const double u = upper_(k, m);
+      const double* other = data + Index(m + 1 + k) * stride;
+      for (Index r = 0; r < rows; ++r) col[r] -= u * other[r];
+    }
+    const double scale = inverse_diagonal_[m];
+    for (Index r = 0; r < rows; ++r) col[r] *= scale;
   }
 }
 
 void TrajectoryMetric::solve_upper_transposed(Eigen::Ref<Matrix> v) const {
   const int b = bandwidth_;
+  const Index rows = v.rows(), stride = v.outerStride();
+  double* data = v.data();
   for (int m = 0; m < num_free_; ++m) {
-    auto col = v.col(m + 1);
-    for (int k = 1; k <= b && m - k >= 0; ++k) col -= upper_(k, m - k) * v.col(m + 1 - k);
-    col *= inverse_diagonal_[m];
+    double* col = data + Index(m + 1) * stride;
+    const double scale = inverse_diagonal_[m];
+    if (b == 4 && m >= 4) {  // the common case, fused: one pass over the column
+      const double u1 = upper_(1, m - 1), u2 = upper_(2, m - 2), u3 = upper_(3, m - 3),
+                   u4 = upper_(4, m - 4);
+      const double *o1 = col - stride, *o2 = o1 - stride, *o3 = o2 - stride, *o4 = o3 - stride;
+      for (Index r = 0; r < rows; ++r) {
+        double x = col[r];
+        x -= u1 * o1[r];
+        x -= u2 * o2[r];
+        x -= u3 * o3[r];
+        x -= u4 * o4[r];
+        col[r] = x * scale;
+      }
+      continue;
+    }
+    for (int k = 1; k <= b && m - k >= 0; ++k) {
+      const double u = upper_(k, m - k);
+      const double* other = data + Index(m + 1 - k) * stride;
+      for (Index r = 0; r < rows; ++r) col[r] -= u * other[r];
+    }
+    for (Index r = 0; r < rows; ++r) col[r] *= scale;
   }
 }
 
