@@ -199,14 +199,12 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
   current.noise = Matrix::Zero(kNumDof, n);
 
   // Projects a trajectory (limits, then goal set); false if a projection failed.
+  // The goal-set projection starts with the same limit projection (on the same input, so with the
+  // same result, and it fails if that fails), so it is not run a second time before it.
   auto project = [&](Matrix& positions, Worker& w) {
-    bool ok = limit_projection_.project(positions, limits, &w.limits).usable();
-    if (goal_projection_) {
-      ok = goal_projection_->project(positions, problem.goal, &limits, &limit_projection_, &w.goal)
-               .usable() &&
-           ok;
-    }
-    return ok;
+    if (!goal_projection_) return limit_projection_.project(positions, limits, &w.limits).usable();
+    return goal_projection_->project(positions, problem.goal, &limits, &limit_projection_, &w.goal)
+        .usable();
   };
   current.valid = project(current.trajectory.positions, main);
   current.total = cost.evaluate(current.trajectory, main.cost.get(), current.costs);
