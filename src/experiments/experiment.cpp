@@ -353,6 +353,7 @@ ExperimentResult run_experiment(const ExperimentInput& input,
   so.max_iterations = options.max_iterations;
   so.seed_timing = options.seed_timing;
   so.end_at_rest = options.end_at_rest;
+  so.limits_in_sampling_metric = options.limits_in_sampling_metric;
   if (!options.converge) so.convergence_tolerance = 0.0;
   so.num_threads = 1;  // the rows are the parallel work
   so.seed = options.seed;
@@ -550,7 +551,9 @@ ExperimentResult run_experiment(const ExperimentInput& input,
                                          : std::string("same")) +
           ", seed timing: " + to_string(options.seed_timing) +
           (options.converge ? ", early stop on convergence" : ", no early stop") +
-          (options.end_at_rest ? ", free end at rest" : ", free end (original's)"),
+          (options.end_at_rest ? ", free end at rest" : ", free end (original's)") +
+          (options.limits_in_sampling_metric ? ", joint limits in the sampling metric"
+                                             : ", joint limits in the original's metric"),
       std::string("re-planning rows: ") + (options.replan_rows ? "yes" : "no"),
       "methods: " + method_list,
   };

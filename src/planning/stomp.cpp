@@ -118,7 +118,9 @@ GoalSetStomp::GoalSetStomp(const HumanModel& model, StompOptions options)
     : model_(&model),
       options_(std::move(options)),
       metric_(make_metric(options_)),
-      limit_projection_(metric_.fixed_end_precision(), options_.limit_options) {
+      limit_projection_(
+          options_.limits_in_sampling_metric ? metric_.precision() : metric_.fixed_end_precision(),
+          options_.limit_options) {
   if (options_.goal_set) goal_projection_.emplace(model, metric_, options_.goal_set_options);
 }
 

@@ -3,6 +3,8 @@
 
 #include "reachcast/learning/recovery.hpp"
 
+#include "reachcast/pipeline.hpp"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -29,19 +31,19 @@ std::vector<LoadedPair> first_pairs(int count) {
   return loaded;
 }
 
-JointLimits limits_of(const std::vector<LoadedPair>& pairs) {
-  std::vector<Recording> active;
-  for (const auto& p : pairs) active.push_back(p.active);
-  return derive_joint_limits(active, model());
-}
-
-/// The small study: 5 motions, 40 samples each, 60 STOMP iterations.
-RecoveryOptions small_options() {
+/// The study at the paper's sample count: 20 motions, 300 samples each, 200 STOMP iterations
+/// (about 25 s on 2 threads). Smaller studies were measured to be too noisy for the criterion:
+/// with 5–10 motions (40–300 samples, 60–200 iterations) the learned/true DTW ratio ranged
+/// 1.2–2.0 and the distance cosine 0.01–0.7, while 20 motions × 300 samples give 0.98 / 1.01 and
+/// cosines above 0.99 for posture and distance. The planner's own spread (true weights, new seeds)
+/// is small, so the criterion needs weights determined by enough demonstrations. The limits are
+/// those `reachcast recovery` uses, derived from the whole T-RO training folder (the shipped
+/// file). With limits derived from the 20 motions alone, the task ratio is 1.51: the study is
+/// sensitive to the limits, and docs/results.md says so.
+RecoveryOptions study_options() {
   RecoveryOptions options;
-  options.motions = 5;
-  options.samples = 40;
-  options.scale_samples = 10;
-  options.stomp.max_iterations = 60;
+  options.motions = 20;
+  options.samples = 300;
   options.threads = 2;
   return options;
 }
@@ -59,12 +61,13 @@ RecoveryOptions small_options() {
 // velocity and length terms for a true acceleration and jerk), and the predictions show that the
 // exchange costs nothing, so the behaviour, not the smoothness weight vector, is identifiable.
 TEST(RecoveryTest, LearnedWeightsPredictAsWellAsTheTrueOnes) {
-  const auto pairs = first_pairs(5);
+  const auto pairs = first_pairs(20);
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
-  const RecoveryOptions options = small_options();
-  const RecoveryResult result = recover(pairs, &scene, limits_of(pairs), model(), options);
+  const RecoveryOptions options = study_options();
+  const RecoveryResult result =
+      recover(pairs, &scene, JointLimits::load(default_limits_path()), model(), options);
   ASSERT_TRUE(result.usable()) << result.brief_report();
-  ASSERT_EQ(result.motions.size(), 5u) << result.brief_report();
+  ASSERT_EQ(result.motions.size(), 20u) << result.brief_report();
   ASSERT_EQ(result.true_weights.size(), Index(result.names.size()));
   EXPECT_TRUE(result.learned_weights.allFinite());
   EXPECT_GE(result.learned_weights.minCoeff(), 0.0);

@@ -64,6 +64,8 @@ struct ExperimentOptions {
   bool replan_rows = true;    ///< also the re-planning rows of the STOMP methods
   SeedTiming seed_timing = StompOptions{}.seed_timing;  ///< timing of the first plan's seed
   bool end_at_rest = StompOptions{}.end_at_rest;        ///< StompOptions::end_at_rest
+  /// StompOptions::limits_in_sampling_metric (false: the original's joint-limit metric).
+  bool limits_in_sampling_metric = StompOptions{}.limits_in_sampling_metric;
   std::vector<std::string> methods = default_methods();
   /// Weights files to use instead of learning (single plans / re-planning); empty = learn them.
   /// Lets several experiments share one learning, e.g. to compare planner options.
