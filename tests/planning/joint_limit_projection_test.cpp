@@ -185,6 +185,32 @@ TEST(JointLimitProjection, ProjectsOnlyViolatingDofsAndKeepsStart) {
   EXPECT_EQ(positions, once);
 }
 
+// A violation at the free end. In STOMP's sampling metric (Σ⁻¹, the end free to move) the nearest
+// feasible trajectory moves no waypoint much more than the violation. The original's metric treats
+// the end as resting beyond it, and its nearest point bulges the interior by several times the
+// violation (1.86 rad for 0.2 here), which is what made STOMP's plans drift.
+TEST(JointLimitProjection, SamplingMetricCorrectsAnEndViolationWithoutOvershoot) {
+  const TrajectoryMetric metric = TrajectoryMetric::stomp(100);
+  JointLimits limits;
+  limits.lower.setConstant(-1.0);
+  limits.upper.setConstant(1.0);
+  limits.bounded.fill(true);
+  Matrix positions = Matrix::Zero(kNumDof, 100);
+  constexpr double kViolation = 0.2;
+  positions.row(8) = Vector::LinSpaced(100, 0.0, 1.0 + kViolation).transpose();
+  auto largest_move = [&](const BandMatrix& m) {
+    const JointLimitProjection projection(m);
+    auto ws = projection.make_workspace();
+    Matrix p = positions;
+    EXPECT_TRUE(projection.project(p, limits, &ws).usable());
+    EXPECT_TRUE(projection.within_limits(p, limits));
+    EXPECT_NEAR(p(8, 99), 1.0, 1e-6);  // the end lands on the bound
+    return (p - positions).cwiseAbs().maxCoeff();
+  };
+  EXPECT_LT(largest_move(metric.precision()), 1.3 * kViolation);
+  EXPECT_GT(largest_move(metric.fixed_end_precision()), 3.0 * kViolation);
+}
+
 TEST(JointLimitProjection, RowIsTheBoxQpSolution) {
   const TrajectoryMetric metric = TrajectoryMetric::ioc(40);
   const JointLimitProjection projection(metric.fixed_end_precision());

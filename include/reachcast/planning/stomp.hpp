@@ -73,14 +73,13 @@ struct StompOptions {
   /// at the goal still moving (median 0.23 m/s over the last 0.05 s on the 58/15 T-RO split,
   /// against 0.08 m/s for the recordings).
   bool end_at_rest = false;
-  /// Metric of the joint-limit projection. true (the default): the sampling metric Σ⁻¹ itself, in
-  /// which a free end is cheap to move, so a limit violated near the end is corrected there. false:
-  /// the original's control-cost block without the free variables (reference §4.1), which treats
-  /// the end as resting beyond it. The nearest point in that metric corrects a violation near the
-  /// end with a smooth ramp over the whole trajectory: on the T-RO reaches it moves the torso by
-  /// up to 0.35 rad RMS at once, and with reused rollouts the plan can drift away from every good
-  /// rollout (docs/benchmarks.md). On the 58/15 split (3 runs) it costs ioc 1.7 task and 3.4
-  /// joint DTW points.
+  /// Metric of the joint-limit projection. true (the default): the sampling metric Σ⁻¹ itself,
+  /// in which the free end moves freely. false: the original's control-cost block without the
+  /// free variables (reference §4.1), which treats the end as resting beyond it. Its nearest
+  /// feasible point overshoots: to pull an end 0.2 rad past a bound back, it bulges the interior by
+  /// 1.86 rad (joint_limit_projection_test). With reused rollouts the plan then drifts away from
+  /// every good rollout (docs/benchmarks.md). On the 58/15 T-RO split (3 runs) the original's
+  /// metric costs ioc 1.7 task and 3.4 joint DTW points.
   bool limits_in_sampling_metric = true;
   /// Weight rollouts by cost-to-go Σ_{j≥i} c_j (STOMP/PI²) rather than by the waypoint's cost.
   bool use_cost_to_go = true;
