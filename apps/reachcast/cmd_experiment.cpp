@@ -47,6 +47,9 @@ void add_common(CLI::App* cmd, CommonArgs* args) {
                 "STOMP's free end rests (the motion stops at the goal) instead of the original's");
   cmd->add_flag("--original-limit-metric", args->original_limit_metric,
                 "Project onto the joint limits in the original's metric (end held at rest)");
+  cmd->add_flag("--sampler-limits-in-sampling-metric",
+                args->options.sampler_limits_in_sampling_metric,
+                "Project IOC samples onto the joint limits in the sampling metric (no overshoot)");
   cmd->add_flag("--converge", args->options.converge,
                 "Stop each plan early when its cost stops improving (default: all iterations)");
   cmd->add_flag("--no-replan-rows", args->no_replan_rows,

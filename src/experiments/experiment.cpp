@@ -291,6 +291,7 @@ ExperimentResult run_experiment(const ExperimentInput& input,
     lo.demos.cut = cut;
     lo.sampler.samples = options.samples;
     lo.sampler.seed = options.learn_seed;
+    lo.sampler.limits_in_sampling_metric = options.sampler_limits_in_sampling_metric;
     lo.regularizer = options.regularizer;
     lo.threads = options.threads;
     const std::string tag = cut ? "learn (cut, for re-planning): " : "learn (whole motions): ";
@@ -545,7 +546,9 @@ ExperimentResult run_experiment(const ExperimentInput& input,
           " (run k of test motion m: RandomStream(seed, m, k).next_u64())",
       "threads: " + std::to_string(options.threads) + " (results do not depend on it)",
       "IOC samples per demonstration: " + std::to_string(options.samples) + ", sampler seed " +
-          std::to_string(options.learn_seed) + ", regulariser " + options.regularizer,
+          std::to_string(options.learn_seed) + ", regulariser " + options.regularizer +
+          (options.sampler_limits_in_sampling_metric ? ", sample limits in the sampling metric"
+                                                     : ", sample limits in the original's metric"),
       "STOMP iterations: " + std::to_string(options.max_iterations) + ", re-plan iterations: " +
           (options.replan_iterations > 0 ? std::to_string(options.replan_iterations)
                                          : std::string("same")) +

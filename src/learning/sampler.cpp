@@ -225,7 +225,8 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
 
   const int free_offset = options.free_offset < 0 ? int(n) : options.free_offset;
   const TrajectoryMetric metric(int(n), options.order, EndCondition::free, free_offset);
-  const JointLimitProjection limit_projection(metric.fixed_end_precision());
+  const JointLimitProjection limit_projection(
+      options.limits_in_sampling_metric ? metric.precision() : metric.fixed_end_precision());
   GoalSetOptions goal_options = options.goal_set;
   goal_options.movable = options.moving;
   const GoalSetProjection goal_projection(model, metric, goal_options);

@@ -66,6 +66,8 @@ struct ExperimentOptions {
   bool end_at_rest = StompOptions{}.end_at_rest;        ///< StompOptions::end_at_rest
   /// StompOptions::limits_in_sampling_metric (false: the original's joint-limit metric).
   bool limits_in_sampling_metric = StompOptions{}.limits_in_sampling_metric;
+  /// SamplerOptions::limits_in_sampling_metric of the IOC sampler.
+  bool sampler_limits_in_sampling_metric = SamplerOptions{}.limits_in_sampling_metric;
   std::vector<std::string> methods = default_methods();
   /// Weights files to use instead of learning (single plans / re-planning); empty = learn them.
   /// Lets several experiments share one learning, e.g. to compare planner options.
