@@ -161,6 +161,31 @@ TEST_F(SamplerTest, AcceptedSamplesStartAtTheDemoEndOnTheGoalWithinLimitsCollisi
   }
 }
 
+// Limits in the sampling metric: accepted samples still lie within the limits and end on the goal,
+// and the result is still independent of the thread count.
+TEST_F(SamplerTest, LimitsInTheSamplingMetricKeepTheGuarantees) {
+  const JointLimits& limits = testing::training_limits(model());
+  SamplerOptions options = small_options(1);
+  options.limits_in_sampling_metric = true;
+  const SamplerResult one =
+      sample_demonstrations(*demos_, model(), &scene(), limits, FeatureSet{}, options);
+  options.threads = 2;
+  const SamplerResult two =
+      sample_demonstrations(*demos_, model(), &scene(), limits, FeatureSet{}, options);
+  ASSERT_EQ(one.status, SamplerResult::Status::ok) << one.brief_report();
+  EXPECT_TRUE((one.data.phi.array() == two.data.phi.array()).all());
+  KinematicsData fk;
+  for (std::size_t d = 0; d < demos_->size(); ++d) {
+    for (const Trajectory& t : one.trajectories[d]) {
+      for (Index i = 0; i < t.positions.cols(); ++i) {
+        EXPECT_TRUE(limits.contains(t.positions.col(i), 1e-9)) << "waypoint " << i;
+      }
+      forward_kinematics(model(), t.positions.col(t.positions.cols() - 1), &fk);
+      EXPECT_LT((fk.point(Point::palm) - (*demos_)[d].goal).norm(), 0.01);
+    }
+  }
+}
+
 TEST_F(SamplerTest, CountsAddUp) {
   SamplingCounts sum;
   const int samples = small_options(1).samples;
