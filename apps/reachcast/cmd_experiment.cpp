@@ -13,7 +13,7 @@ struct CommonArgs {
   std::string scene, output;
   std::vector<std::string> methods = default_methods();
   std::string seed_timing = "minimum-jerk";
-  bool original_limit_metric = false;
+  bool original_limit_metric = false, original_sample_limits = false;
   ExperimentOptions options;
   bool no_replan_rows = false;
 };
@@ -47,9 +47,8 @@ void add_common(CLI::App* cmd, CommonArgs* args) {
                 "STOMP's free end rests (the motion stops at the goal) instead of the original's");
   cmd->add_flag("--original-limit-metric", args->original_limit_metric,
                 "Project onto the joint limits in the original's metric (end held at rest)");
-  cmd->add_flag("--sampler-limits-in-sampling-metric",
-                args->options.sampler_limits_in_sampling_metric,
-                "Project IOC samples onto the joint limits in the sampling metric (no overshoot)");
+  cmd->add_flag("--original-sample-limits", args->original_sample_limits,
+                "Project IOC samples onto the joint limits in the original's metric");
   cmd->add_flag("--converge", args->options.converge,
                 "Stop each plan early when its cost stops improving (default: all iterations)");
   cmd->add_flag("--no-replan-rows", args->no_replan_rows,
@@ -79,6 +78,7 @@ ExperimentOptions finish(const CommonArgs& args) {
   o.replan_rows = !args.no_replan_rows;
   o.seed_timing = parse_seed_timing(args.seed_timing);
   o.limits_in_sampling_metric = !args.original_limit_metric;
+  o.sampler_limits_in_sampling_metric = !args.original_sample_limits;
   o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
   o.validate();  // bad text is exit 2 before any work
   return o;

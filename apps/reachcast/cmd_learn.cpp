@@ -18,7 +18,7 @@ void add_learn(CLI::App& app) {
     bool cut = false;
     int samples = 300, threads = 0;
     double sampler_sigma = SamplerOptions{}.sigma;
-    bool sampling_metric_limits = false;
+    bool original_sample_limits = false;
     std::uint64_t seed = SamplerOptions{}.seed;
   };
   auto args = std::make_shared<Args>();
@@ -40,8 +40,8 @@ void add_learn(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--limits", args->limits,
                   "Joint-limits JSON (default: derived from the --recordings folder)");
-  cmd->add_flag("--limits-in-sampling-metric", args->sampling_metric_limits,
-                "Project IOC samples onto the joint limits in the sampling metric (no overshoot)");
+  cmd->add_flag("--original-sample-limits", args->original_sample_limits,
+                "Project IOC samples onto the joint limits in the original's metric");
   cmd->add_option("--sampler-sigma", args->sampler_sigma,
                   "IOC sampling noise: sigma x range/3 per DoF (the original's 1e-4)")
       ->capture_default_str()
@@ -56,7 +56,7 @@ void add_learn(CLI::App& app) {
     options.demos.cut = args->cut;
     options.sampler.samples = args->samples;
     options.sampler.sigma = args->sampler_sigma;
-    options.sampler.limits_in_sampling_metric = args->sampling_metric_limits;
+    options.sampler.limits_in_sampling_metric = !args->original_sample_limits;
     options.sampler.seed = args->seed;
     options.ioc.objective = parse_objective(args->objective, "--objective");
     parse_regularizer(args->regularizer);  // bad text is exit 2 before any work

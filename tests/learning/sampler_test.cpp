@@ -161,12 +161,12 @@ TEST_F(SamplerTest, AcceptedSamplesStartAtTheDemoEndOnTheGoalWithinLimitsCollisi
   }
 }
 
-// Limits in the sampling metric: accepted samples still lie within the limits and end on the goal,
-// and the result is still independent of the thread count.
-TEST_F(SamplerTest, LimitsInTheSamplingMetricKeepTheGuarantees) {
+// The original's limit metric (an option): accepted samples still lie within the limits and end on
+// the goal, and the result is still independent of the thread count.
+TEST_F(SamplerTest, OriginalLimitMetricKeepsTheGuarantees) {
   const JointLimits& limits = testing::training_limits(model());
   SamplerOptions options = small_options(1);
-  options.limits_in_sampling_metric = true;
+  options.limits_in_sampling_metric = false;
   const SamplerResult one =
       sample_demonstrations(*demos_, model(), &scene(), limits, FeatureSet{}, options);
   options.threads = 2;

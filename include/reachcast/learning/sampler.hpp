@@ -65,10 +65,12 @@ namespace reachcast {
 struct SamplerOptions {
   int samples = 300;    ///< samples per demonstration (the T-RO training: 300)
   double sigma = 1e-4;  ///< noise scale, × range_j / 3 per DoF (the original's ioc_sample_std_dev)
-  /// Project onto the joint limits in the sampling metric Σ⁻¹ rather than the original's
-  /// control-cost block, whose nearest point overshoots (StompOptions::limits_in_sampling_metric).
-  /// Off by default: the learned weights of docs/results.md were sampled the original's way.
-  bool limits_in_sampling_metric = false;
+  /// Project onto the joint limits in the sampling metric Σ⁻¹ (the default) rather than the
+  /// original's control-cost block. The original's nearest point overshoots: it moves the interior
+  /// by 2.1 rad to pull an end 0.2 rad past a bound back (StompOptions::limits_in_sampling_metric).
+  /// On the T-RO splits the default rejects 35 % fewer samples and its weights predict better in
+  /// all three protocols (docs/results.md).
+  bool limits_in_sampling_metric = true;
   SmoothnessOrder order = SmoothnessOrder::jerk;  ///< metric of the noise and of the projections
   /// Extra free variables after the last waypoint; −1 = N (the original's IOC sampler).
   int free_offset = -1;
