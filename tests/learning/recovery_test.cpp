@@ -32,14 +32,13 @@ std::vector<LoadedPair> first_pairs(int count) {
 }
 
 /// The study at the paper's sample count: 20 motions, 300 samples each, 200 STOMP iterations
-/// (about 25 s on 2 threads). Smaller studies were measured to be too noisy for the criterion:
-/// with 5–10 motions (40–300 samples, 60–200 iterations) the learned/true DTW ratio ranged
-/// 1.2–2.0 and the distance cosine 0.01–0.7, while 20 motions × 300 samples give 0.98 / 1.01 and
-/// cosines above 0.99 for posture and distance. The planner's own spread (true weights, new seeds)
-/// is small, so the criterion needs weights determined by enough demonstrations. The limits are
-/// those `reachcast recovery` uses, derived from the whole T-RO training folder (the shipped
-/// file). With limits derived from the 20 motions alone, the task ratio is 1.51: the study is
-/// sensitive to the limits, and docs/results.md says so.
+/// (about 15–25 s on 2 threads). Smaller studies were measured to be too noisy for the criterion:
+/// with 5–10 motions (40–300 samples, 60–200 iterations) the learned/true DTW ratio ranged 1.2–2.0
+/// and the distance cosine 0.01–0.7. This study gives 1.29 / 1.31 (uniform 2.46 / 2.88) and
+/// cosines of 0.95 for posture and 1.0 for distance. The limits are those `reachcast recovery`
+/// uses, derived from the whole T-RO training folder (the shipped file). With limits derived from
+/// the 20 motions alone, and the original's sample projection, the task ratio was 1.51: the study
+/// is sensitive to the limits, and docs/results.md says so.
 RecoveryOptions study_options() {
   RecoveryOptions options;
   options.motions = 20;
@@ -55,11 +54,11 @@ RecoveryOptions study_options() {
 //
 // The weights themselves are compared per group. Posture and partner-distance terms each describe
 // a different DoF or body pair, and learning must close a clear part of the gap between the
-// uniform vector's cosine and 1 there. The smoothness terms are not asserted: on these reaches
-// they are interchangeable (within the configuration-space and the task-space terms, their
-// differences between IOC samples and demonstration correlate 0.57–0.98; learning returns
-// velocity and length terms for a true acceleration and jerk), and the predictions show that the
-// exchange costs nothing, so the behaviour, not the smoothness weight vector, is identifiable.
+// uniform vector's cosine and 1 there. The smoothness terms are not asserted: they are strongly
+// correlated on these reaches (within the configuration-space and the task-space terms, their
+// differences between IOC samples and demonstration correlate 0.57–0.98). Their cosine was 0 with
+// the original's sample projection and is 0.77 with the default one, so it says more about the
+// sampler than about learning.
 TEST(RecoveryTest, LearnedWeightsPredictAsWellAsTheTrueOnes) {
   const auto pairs = first_pairs(20);
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
