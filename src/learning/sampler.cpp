@@ -1,10 +1,10 @@
 #include "reachcast/learning/sampler.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/parallel.hpp"
@@ -49,6 +49,10 @@ struct CollisionContext {
   PartnerBody partner;
   int goal_obstacle = -1;
   ContactRule contact;
+  /// Bounding balls (centre, radius) of the scene's obstacles and of the partner's capsules,
+  /// computed once per demonstration for the broad phase of penetration().
+  std::vector<Sphere> obstacle_bounds;
+  std::array<Sphere, kNumPartnerCapsules> partner_bounds;
 };
 
 /// Deepest penetration (m, ≥ 0) of the arm spheres into the obstacles or the partner's body at
@@ -78,14 +82,15 @@ double penetration(const HumanModel& model,
       for (int o = 0; o < int(c.scene->obstacles().size()); ++o) {
         if (hand && skip_goal && o == c.goal_obstacle) continue;
         const Obstacle& obstacle = c.scene->obstacles()[size_t(o)];
-        deepen(obstacle.position, obstacle.bounding_radius(),
-               [&] { return obstacle.signed_distance(sphere.centre); });
+        const Sphere& bound = c.obstacle_bounds[size_t(o)];
+        deepen(bound.centre, bound.radius, [&] { return obstacle.signed_distance(sphere.centre); });
       }
     }
     if (c.has_partner) {
-      for (const Capsule& capsule : c.partner) {
-        deepen(0.5 * (capsule.a + capsule.b), bounding_radius(capsule),
-               [&] { return signed_distance(capsule, sphere.centre); });
+      for (int k = 0; k < kNumPartnerCapsules; ++k) {
+        const Sphere& bound = c.partner_bounds[size_t(k)];
+        deepen(bound.centre, bound.radius,
+               [&] { return signed_distance(c.partner[size_t(k)], sphere.centre); });
       }
     }
   }
@@ -267,10 +272,19 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
     c.has_partner = demo.has_partner;
     c.goal_obstacle = contexts.back().goal_obstacle;
     c.contact = contexts.back().contact;
+    if (c.scene) {
+      for (const Obstacle& o : c.scene->obstacles()) {
+        c.obstacle_bounds.push_back({o.position, o.bounding_radius()});
+      }
+    }
     if (demo.has_partner) {
       KinematicsData partner_fk;
       forward_kinematics(model, demo.partner, &partner_fk);
       c.partner = partner_body(model, partner_fk);
+      for (int k = 0; k < kNumPartnerCapsules; ++k) {
+        const Capsule& capsule = c.partner[size_t(k)];
+        c.partner_bounds[size_t(k)] = {0.5 * (capsule.a + capsule.b), bounding_radius(capsule)};
+      }
     }
   }
 
