@@ -149,10 +149,9 @@ TrajectoryMetric::TrajectoryMetric(
                  "TrajectoryMetric: a free end at rest needs a start at rest (HeldEnd::at_rest)");
   num_free_ = end == EndCondition::fixed ? num_waypoints - 2 : num_waypoints - 1;
   const int n = num_free_ + free_offset_;
+  const HeldEnd last = end == EndCondition::fixed ? held : HeldEnd::at_rest;
   const BandMatrix r =
-      resting ? resting_end_precision(n, order)
-              : finite_difference_precision(n, order, held,
-                                            end == EndCondition::fixed ? held : HeldEnd::at_rest);
+      resting ? resting_end_precision(n, order) : finite_difference_precision(n, order, held, last);
   bandwidth_ = r.bandwidth;
   const int b = bandwidth_;
 
@@ -182,10 +181,7 @@ TrajectoryMetric::TrajectoryMetric(
       precision_.lower(i - j, j) = s;
     }
   }
-  fixed_end_ =
-      resting ? r
-              : finite_difference_precision(num_free_, order, held,
-                                            end == EndCondition::fixed ? held : HeldEnd::at_rest);
+  fixed_end_ = resting ? r : finite_difference_precision(num_free_, order, held, last);
 
   last_column_ = Vector::Zero(num_waypoints_);
   if (end_ != EndCondition::fixed) {

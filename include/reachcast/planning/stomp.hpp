@@ -37,13 +37,13 @@ namespace reachcast {
 /// How the seed's waypoints are spaced along its configuration-space line.
 enum class SeedTiming { minimum_jerk, uniform };
 
-/// Options of GoalSetStomp. Defaults are the original's (reference §2), except seed_timing.
-
 /// "minimum-jerk" or "uniform" (the command-line spelling).
 std::string to_string(SeedTiming timing);
 /// @throws InputError naming the value and the accepted ones.
 SeedTiming parse_seed_timing(const std::string& text);
 
+/// Options of GoalSetStomp. Defaults are the original's (reference §2), except seed_timing and
+/// limits_in_sampling_metric, which fix defects of the original (their comments say how much).
 struct StompOptions {
   int num_waypoints = 100;      ///< N
   int max_iterations = 200;     ///< the original ran exactly 200
