@@ -36,7 +36,9 @@ add_library(reachcast
   # core
   src/core/parallel.cpp
   src/core/atomic_file.cpp
+  src/core/options.cpp
   src/core/random.cpp
+  src/core/trajectory.cpp
   # model
   src/model/human_model.cpp
   src/model/kinematics.cpp
@@ -62,6 +64,9 @@ add_library(reachcast
   src/planning/metric.cpp
   src/planning/stomp.cpp
   src/planning/replanner.cpp
+  src/planning/predictor.cpp
+  src/planning/predictor_registry.cpp
+  src/planning/stomp_predictor.cpp
   # evaluation
   src/evaluation/dtw.cpp
   src/evaluation/motion_samples.cpp
@@ -75,7 +80,6 @@ add_library(reachcast
   src/learning/learn.cpp
   src/learning/objective.cpp
   src/learning/sampler.cpp
-  src/learning/recovery.cpp
   # baselines
   src/baselines/min_jerk.cpp
   src/baselines/presets.cpp
@@ -83,9 +87,11 @@ add_library(reachcast
   # baselines (gmm)
   src/baselines/gmm.cpp
   src/baselines/gmm_gmr.cpp
+  # prediction
+  src/prediction/registry.cpp
   # experiments
   src/experiments/experiment.cpp
-  src/experiments/methods.cpp
+  src/experiments/recovery.cpp
   src/experiments/report.cpp
   src/experiments/selection.cpp
   src/experiments/svg.cpp
@@ -112,7 +118,8 @@ add_executable(reachcast_cli
   apps/reachcast/cmd_predict.cpp
   apps/reachcast/cmd_learn.cpp
   apps/reachcast/cmd_recovery.cpp
-  apps/reachcast/cmd_experiment.cpp)
+  apps/reachcast/cmd_experiment.cpp
+  apps/reachcast/cmd_options.cpp)
 set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
 target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
 target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)

@@ -36,7 +36,7 @@ struct Fixture {
   LoadedPair pair = load_pair(pair_folders((testing::tro_training() / "human_one").string(),
                                            (testing::tro_training() / "human_two").string())[0]);
   RecordedReach reach = recorded_reach(model, pair.active, &pair.partner, &scene, training_limits);
-  JointLimits limits = limits_including(training_limits, reach.start, 0.01);
+  JointLimits limits = reach.request.limits;
   FeatureSet features;  // all 37
   FeatureContext context;
   Vector weights;
@@ -48,7 +48,7 @@ struct Fixture {
     context.scene = &scene;
     context.has_partner = true;
     context.partner = pair.partner.positions.col(0);
-    context.goal_obstacle = reach.goal_obstacle;
+    context.goal_obstacle = reach.request.goal_obstacle;
     // Learned-like weights from the recorded motion (the limits' 2π lift), resampled.
     Recording wrapped = wrap_into_limits(pair.active, training_limits);
     const Trajectory recorded = to_trajectory(wrapped, kWaypoints);
@@ -66,9 +66,9 @@ struct Fixture {
 
   StompProblem problem(bool warm) const {
     StompProblem p;
-    p.start = reach.start;
-    p.goal = reach.goal;
-    p.duration = reach.duration;
+    p.start = reach.request.start;
+    p.goal = reach.request.goal;
+    p.duration = reach.request.duration;
     p.limits = &limits;
     if (warm) p.initial = &seed;
     return p;
@@ -138,13 +138,14 @@ void BM_StompBare(benchmark::State& state) {
   options.convergence_tolerance = 0;
   options.num_rollouts = 10;
   options.num_reused_rollouts = 0;
-  options.goal_set = state.range(1) != 0;
+  options.end = state.range(1) != 0 ? EndCondition::free : EndCondition::fixed;
   options.num_threads = int(state.range(0));
   const GoalSetStomp stomp(f.model, options);
   const QuadraticCost cost(Matrix(), 0.0, 1.0);
   run(state, stomp, f.problem(true), cost);
-  state.SetLabel(options.goal_set ? "goal set; MoveIt STOMP core ~1.2-1.5 ms/iteration"
-                                  : "fixed end; MoveIt STOMP core ~1.2-1.5 ms/iteration");
+  state.SetLabel(options.end == EndCondition::free
+                     ? "goal set; MoveIt STOMP core ~1.2-1.5 ms/iteration"
+                     : "fixed end; MoveIt STOMP core ~1.2-1.5 ms/iteration");
 }
 BENCHMARK(BM_StompBare)
     ->ArgsProduct({{1, 2}, {1, 0}})

@@ -16,6 +16,7 @@ function(reachcast_test path)
 endfunction()
 
 reachcast_test(core/random_test)
+reachcast_test(core/options_test)
 reachcast_test(model/kinematics_test)
 reachcast_test(model/fast_sincos_test)
 target_include_directories(model_fast_sincos_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -52,7 +53,6 @@ reachcast_test(learning/ioc_test)
 reachcast_test(learning/cross_validation_test)
 reachcast_test(learning/sampler_test)
 reachcast_test(learning/learn_test)
-reachcast_test(learning/recovery_test)
 # apps
 reachcast_test(apps/cli_test)
 # baselines
@@ -61,6 +61,9 @@ reachcast_test(baselines/nearest_neighbour_test)
 # baselines (gmm)
 reachcast_test(baselines/gmm_test)
 reachcast_test(baselines/gmm_gmr_test)
+# prediction
+reachcast_test(prediction/predictor_contract_test)
 # experiments
 reachcast_test(experiments/selection_test)
 reachcast_test(experiments/experiment_test)
+reachcast_test(experiments/recovery_test)

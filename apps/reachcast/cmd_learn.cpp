@@ -2,10 +2,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "option_args.hpp"
 #include "reachcast/core/error.hpp"
-#include "reachcast/io/recording.hpp"
-#include "reachcast/learning/learn.hpp"
-#include "reachcast/model/joint_limits.hpp"
+#include "reachcast/pipeline.hpp"
 
 namespace reachcast::cli {
 
@@ -13,13 +12,7 @@ void add_learn(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "learn", "Learn feature weights from recorded reaches (Goalset-PIIRL sampling + IOC)");
   struct Args {
-    std::string recordings, partners, scene, limits, output, regularizer = "auto",
-                                                             objective = "paper";
-    bool cut = false;
-    int samples = 300, threads = 0;
-    double sampler_sigma = SamplerOptions{}.sigma;
-    bool original_sample_limits = false;
-    std::uint64_t seed = SamplerOptions{}.seed;
+    std::string recordings, partners, scene, limits, output;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--recordings", args->recordings,
@@ -29,48 +22,18 @@ void add_learn(CLI::App& app) {
                   "Folder of the partner's recordings, paired by frame-range prefix")
       ->required();
   cmd->add_option("--scene", args->scene, "Scene JSON (obstacles)")->required();
-  cmd->add_flag("--cut", args->cut, "Also learn from the sub-motions starting every 0.1 s");
-  cmd->add_option("--samples", args->samples, "Samples per demonstration")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  cmd->add_option("--regularizer", args->regularizer,
-                  "L1 regulariser: 'auto' (cross-validation over the original's sweep) or θ >= 0")
-      ->capture_default_str();
-  cmd->add_option("--objective", args->objective, "IOC loss: paper (log-likelihood) or original")
-      ->capture_default_str();
   cmd->add_option("--limits", args->limits,
                   "Joint-limits JSON (default: derived from the --recordings folder)");
-  cmd->add_flag("--original-sample-limits", args->original_sample_limits,
-                "Project IOC samples onto the joint limits in the original's metric");
-  cmd->add_option("--sampler-sigma", args->sampler_sigma,
-                  "IOC sampling noise: sigma x range/3 per DoF (the original's 1e-4)")
-      ->capture_default_str()
-      ->check(kPositive);
-  cmd->add_option("--seed", args->seed, "Seed of the sampler")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 1024));
   cmd->add_option("-o,--output", args->output, "Output weights JSON")->required();
-  cmd->callback([args] {
-    LearnOptions options;
-    options.demos.cut = args->cut;
-    options.sampler.samples = args->samples;
-    options.sampler.sigma = args->sampler_sigma;
-    options.sampler.limits_in_sampling_metric = !args->original_sample_limits;
-    options.sampler.seed = args->seed;
-    options.ioc.objective = parse_objective(args->objective, "--objective");
-    parse_regularizer(args->regularizer);  // bad text is exit 2 before any work
-    options.regularizer = args->regularizer;
-    options.threads = args->threads;
-    options.progress = [](const std::string& line) { std::cerr << line << std::endl; };
-
+  auto options = add_options<LearnOptions>(cmd);
+  cmd->callback([args, options] {
+    LearnOptions o = options->build();
+    o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
     const HumanModel model = HumanModel::load_default();
     const Scene scene = Scene::load(args->scene);
-    std::vector<LoadedPair> loaded;
-    const JointLimits limits =
-        load_training(args->recordings, args->partners, args->limits, model, &loaded);
-
-    const LearnResult result = learn_from_loaded_pairs(loaded, &scene, limits, model, options);
+    const TrainingData training =
+        load_training(args->recordings, args->partners, args->limits, model);
+    const LearnResult result = learn(model, training, &scene, o);
     for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
     FeatureWeights weights = result.weights;
     weights.info["command"] = "\"learn\"";

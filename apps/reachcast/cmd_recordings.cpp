@@ -120,26 +120,6 @@ void add_limits(CLI::App& app) {
   });
 }
 
-JointLimits load_training(const std::string& recordings,
-                          const std::string& partners,
-                          const std::string& limits_path,
-                          const HumanModel& model,
-                          std::vector<LoadedPair>* loaded) {
-  const auto pairs = pair_folders(recordings, partners);
-  RecordingOptions reading;
-  reading.model = &model;
-  loaded->clear();
-  loaded->reserve(pairs.size());
-  for (const auto& p : pairs) loaded->push_back(load_pair(p, reading));
-  if (!limits_path.empty()) return JointLimits::load(limits_path);
-  std::vector<Recording> active;
-  active.reserve(loaded->size());
-  for (const auto& p : *loaded) active.push_back(p.active);
-  JointLimits limits = derive_joint_limits(active, model);
-  limits.source = "derived from " + recordings;
-  return limits;
-}
-
 std::string embedded_data_dir() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("REACHCAST_EMBEDDED_DATA")) return env;

@@ -5,9 +5,10 @@
 #include "commands.hpp"
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/experiments/recovery.hpp"
 #include "reachcast/io/recording.hpp"
-#include "reachcast/learning/recovery.hpp"
 #include "reachcast/model/joint_limits.hpp"
+#include "reachcast/pipeline.hpp"
 
 namespace reachcast::cli {
 
@@ -63,11 +64,10 @@ void add_recovery(CLI::App& app) {
 
     const HumanModel model = HumanModel::load_default();
     const Scene scene = Scene::load(args->scene);
-    std::vector<LoadedPair> loaded;
-    const JointLimits limits =
-        load_training(args->recordings, args->partners, args->limits, model, &loaded);
+    const TrainingData training =
+        load_training(args->recordings, args->partners, args->limits, model);
 
-    const RecoveryResult result = recover(loaded, &scene, limits, model, options);
+    const RecoveryResult result = recover(training.pairs, &scene, training.limits, model, options);
     for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
     const std::string report = result.markdown();
     std::cout << report << "\n" << result.brief_report() << "\n";

@@ -30,15 +30,7 @@ void add_predict(CLI::App& app);
 void add_learn(CLI::App& app);
 void add_recovery(CLI::App& app);
 void add_experiment(CLI::App& app);
-
-/// Reads the pairs of two folders (paired by frame-range prefix) into `loaded` and returns the
-/// joint limits: from `limits_path` if given, else derived from the predicted person's recordings
-/// of these folders (training data only, never the partner's or test data).
-JointLimits load_training(const std::string& recordings,
-                          const std::string& partners,
-                          const std::string& limits_path,
-                          const HumanModel& model,
-                          std::vector<LoadedPair>* loaded);
+void add_options_command(CLI::App& app);
 
 /// Accepts a finite number > 0 (CLI::PositiveNumber prints the largest double in its message).
 inline const CLI::Validator kPositive(

@@ -1,36 +1,42 @@
 #pragma once
-/// The calls most users want, over the layered API: a reach taken from a recording, the cost of a
-/// learned weights file or a preset, and one prediction (single plan or iterative re-planning).
+/// The three calls most users want, over the layered API: learn feature weights from recorded
+/// reaches, predict one reach with any registered method, and evaluate a prediction against its
+/// recording. The command-line tool and the Python module sit on these and on the registry.
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
-#include "reachcast/baselines/presets.hpp"
 #include "reachcast/core/motion.hpp"
+#include "reachcast/core/options.hpp"
+#include "reachcast/evaluation/scores.hpp"
 #include "reachcast/features/feature_set.hpp"
 #include "reachcast/features/weights.hpp"
 #include "reachcast/io/recording.hpp"
+#include "reachcast/learning/learn.hpp"
+#include "reachcast/model/human_model.hpp"
+#include "reachcast/model/joint_limits.hpp"
+#include "reachcast/planning/predictor.hpp"
 #include "reachcast/planning/replanner.hpp"
+#include "reachcast/planning/stomp.hpp"
 #include "reachcast/scene/scene.hpp"
 
 namespace reachcast {
 
-/// What every predictor gets: the recorded start, the goal point, the duration, the partner's
-/// recorded motion and the scene. The recorded motion itself is kept for scoring only.
+/// A recorded reach as a prediction request (its start, its final palm position as the goal, its
+/// duration, the partner's recording, the scene and the obstacle holding the goal), with the
+/// recording it is scored against.
 struct RecordedReach {
-  std::string name;
-  Configuration start = Configuration::Zero();
-  Matrix history;  ///< kNumDof × 0: a recording's first frame has no executed past
-  Vector3 goal = Vector3::Zero();
-  double duration = 0.0;
-  bool has_partner = false;
-  Motion partner;          ///< the partner's recorded motion (times from the reach's start)
-  Motion recorded;         ///< the active person's recording on its stored frames
-  int goal_obstacle = -1;  ///< scene obstacle nearest to the goal (contact rule), −1 if none
+  PredictionRequest request;
+  /// The active recording on its stored frames, in the same 2π lift as request.start.
+  Motion recorded;
 };
 
-/// The reach of `active` (brought into the limits' 2π lift), with `partner` if given.
+/// The reach of `active` (brought into the limits' 2π lift), with `partner` if given. The
+/// request's limits are `limits` widened to contain the start (limits_including, 1 cm / 0.01
+/// rad): a recorded start is feasible even where the training data never went. The request has
+/// one waypoint per 0.01 s of the recording (the re-planner's grid).
 /// @throws InputError if the recording has fewer than 2 frames or the pair's lengths differ.
 RecordedReach recorded_reach(const HumanModel& model,
                              const Recording& active,
@@ -38,38 +44,82 @@ RecordedReach recorded_reach(const HumanModel& model,
                              const Scene* scene,
                              const JointLimits& limits);
 
-/// A cost function ready for the planner.
-struct CostSpec {
-  std::string method;  ///< "ioc", "aggressive", "conservative"
-  std::shared_ptr<const FeatureSet> features;
-  Vector weights;  ///< effective weights aligned with features->names()
-  FeatureCostOptions options;
+/// Waypoints of the 0.01 s grid over `duration`: round(duration / 0.01) steps, at least 2.
+int grid_waypoints(double duration);
+
+/// Options of predict().
+struct PredictOptions {
+  std::string method = "ioc";  ///< a registered method (prediction/registry.hpp)
+  bool replan = false;         ///< iterative re-planning, for the methods that re-plan
+  std::uint64_t seed = 1;      ///< seed of a stochastic method
+  StompOptions stomp;
+  ReplanOptions replan_options;  ///< `replan` itself is the field above
+
+  static PredictOptions original_2016();
+  static const OptionTable<PredictOptions>& fields();
+  /// @throws OptionError naming the field, its value and the constraint.
+  void validate() const;
 };
 
-/// The cost of a weights file (all feature groups, effective weights, obstacle weight kept).
-CostSpec cost_from_weights(const FeatureWeights& weights);
-CostSpec cost_from_preset(Preset preset);
+/// What a prediction may need besides its request.
+struct PredictInputs {
+  /// Learned weights of the learned methods (single plans; re-planning uses the same unless
+  /// `replan_weights` is set).
+  std::shared_ptr<const FeatureWeights> weights, replan_weights;
+  const std::vector<LoadedPair>* training = nullptr;  ///< for the data-driven baselines
+};
 
-/// Reads the joint limits a weights file carries (its `joint_limits` member) into `limits`;
-/// false if it has none. @throws InputError if the member is malformed.
+/// Predicts one reach with the registered method options.method.
+/// @throws InputError for invalid input, an unknown method or a method that cannot run with the
+/// given inputs (naming what is missing).
+Prediction predict(const HumanModel& model,
+                   const PredictionRequest& request,
+                   const PredictOptions& options,
+                   const PredictInputs& inputs = {});
+
+/// Training pairs and the joint limits every prediction from them plans within.
+struct TrainingData {
+  std::vector<LoadedPair> pairs;
+  JointLimits limits;
+};
+
+/// The pairs of two folders (paired by frame-range prefix, pair_folders) and their limits: read
+/// from `limits_path` if given, else derived from the active recordings (training data only,
+/// never the partner's or test data).
+/// @throws InputError for unreadable folders or files.
+TrainingData load_training(const std::string& active_dir,
+                           const std::string& partner_dir,
+                           const std::string& limits_path,
+                           const HumanModel& model);
+
+/// Learns feature weights from training pairs (Goalset-PIIRL, learn_from_loaded_pairs). The
+/// weights file's metadata records the limits, the data and the options.
+LearnResult learn(const HumanModel& model,
+                  const TrainingData& training,
+                  const Scene* scene,
+                  const LearnOptions& options = {});
+
+/// The raw features of a recorded reach: the active motion resampled to `waypoints` waypoints
+/// over its duration, the partner held at its first configuration, no history (the recording's
+/// start), the goal obstacle the scene obstacle nearest to the final palm.
+/// @throws InputError for a recording with fewer than 2 frames or a partner of another length.
+Vector recorded_features(const HumanModel& model,
+                         const FeatureSet& set,
+                         const Recording& active,
+                         const Recording* partner,
+                         const Scene* scene,
+                         int waypoints);
+
+/// Scores a prediction against its recording (score_prediction: DTW of both metrics, SAL).
+MotionScores evaluate(const HumanModel& model, const Motion& recorded, const Trajectory& predicted);
+
+/// The joint limits a prediction plans within: the file `limits_path` if given, else the limits
+/// a weights file carries (its `joint_limits` member), else the shipped T-RO limits.
+/// @throws InputError for an unreadable file or a malformed member.
+JointLimits resolve_limits(const std::string& limits_path, const FeatureWeights* weights);
+
+/// The limits a weights file carries, read into `limits`; false if it has none.
+/// @throws InputError if the member is malformed.
 bool limits_from_weights(const FeatureWeights& weights, JointLimits* limits);
-
-/// The limits file shipped for the T-RO model (models/tro2016_limits.json).
-std::string default_limits_path();
-
-/// `limits` widened where needed so that q lies `margin` inside them.
-JointLimits limits_including(const JointLimits& limits, const Configuration& q, double margin);
-
-/// One prediction of a recorded reach: a single plan with the partner at its first configuration,
-/// or iterative re-planning with the partner following its recording. The training limits are
-/// widened to contain the start (limits_including, 1 cm / 0.01 rad): a recorded start is feasible
-/// even when the training data never went there, and refusing it would leave nothing to score.
-ReplanResult predict_reach(const GoalSetStomp& stomp,
-                           const RecordedReach& reach,
-                           const CostSpec& cost,
-                           const JointLimits& limits,
-                           const Scene* scene,
-                           const ReplanOptions& options,
-                           std::uint64_t seed);
 
 }  // namespace reachcast

@@ -139,9 +139,9 @@ Matrix min_jerk_palm_path(const Vector3& from, const Vector3& to, int num_waypoi
   return path;
 }
 
-BaselineResult predict_min_jerk(const HumanModel& model,
-                                const PredictionRequest& request,
-                                const MinJerkOptions& options) {
+Prediction predict_min_jerk(const HumanModel& model,
+                            const PredictionRequest& request,
+                            const MinJerkOptions& options) {
   options.validate();
   validate_request(model, request);
   const int n = request.num_waypoints;
@@ -149,7 +149,7 @@ BaselineResult predict_min_jerk(const HumanModel& model,
   forward_kinematics(model, request.start, &follower.fk);
   const Matrix path = min_jerk_palm_path(follower.fk.point(Point::palm), request.goal, n);
 
-  BaselineResult result;
+  Prediction result;
   result.trajectory.dt = request.dt();
   result.trajectory.positions.resize(kNumDof, n);
   result.trajectory.positions.col(0) = request.start;
@@ -177,8 +177,7 @@ BaselineResult predict_min_jerk(const HumanModel& model,
       follower.follow(request.goal, options.final_iterations, options.final_tolerance, &q);
   result.trajectory.positions.col(n - 1) = q;
 
-  result.status = result.goal_error <= options.goal_tolerance ? BaselineStatus::ok
-                                                              : BaselineStatus::goal_not_reached;
+  result.status = result.goal_error <= options.goal_tolerance ? "ok" : "goal_not_reached";
   char buffer[160];
   std::snprintf(buffer, sizeof buffer,
                 "min-jerk: largest palm distance from the straight path %.2f mm (waypoint %d)",
@@ -190,6 +189,25 @@ BaselineResult predict_min_jerk(const HumanModel& model,
         "reach with the pelvis and wrist held)";
   }
   return result;
+}
+
+MinJerkPredictor::MinJerkPredictor(const HumanModel& model, MinJerkOptions options)
+    : model_(&model), options_(std::move(options)) {
+  options_.validate();
+}
+
+Prediction MinJerkPredictor::predict(const PredictionRequest& request) const {
+  return predict_min_jerk(*model_, request, options_);
+}
+
+PredictorEntry min_jerk_entry() {
+  PredictorEntry e;
+  e.name = "min-jerk";
+  e.help = "minimum-jerk palm path to the goal followed by IK (no learning)";
+  e.make = [](const std::string&, bool, const PredictorContext& context, std::string*) {
+    return std::make_unique<MinJerkPredictor>(*context.model);
+  };
+  return e;
 }
 
 }  // namespace reachcast

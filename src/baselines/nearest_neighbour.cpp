@@ -75,8 +75,8 @@ NeighbourMatch NearestNeighbourPredictor::nearest(const PredictionRequest& reque
                                                   std::string_view exclude) const {
   validate_request(model_, request);
   const Vector3 start = palm_of(model_, request.start);
-  const bool use_partner = options_.partner_weight > 0 && request.has_partner;
-  const Vector3 partner = use_partner ? palm_of(model_, request.partner) : Vector3::Zero();
+  const bool use_partner = options_.partner_weight > 0 && request.partner != nullptr;
+  const Vector3 partner = use_partner ? palm_of(model_, request.partner_start()) : Vector3::Zero();
   NeighbourMatch best;
   best.score = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < motions_.size(); ++k) {
@@ -97,8 +97,7 @@ NeighbourMatch NearestNeighbourPredictor::nearest(const PredictionRequest& reque
   return best;
 }
 
-BaselineResult NearestNeighbourPredictor::retarget(int index,
-                                                   const PredictionRequest& request) const {
+Prediction NearestNeighbourPredictor::retarget(int index, const PredictionRequest& request) const {
   check_argument(index >= 0 && size_t(index) < motions_.size(),
                  "NearestNeighbourPredictor::retarget(): index ", index, " is not in [0, ",
                  motions_.size(), ")");
@@ -107,7 +106,7 @@ BaselineResult NearestNeighbourPredictor::retarget(int index,
   const TrainingMotion& motion = motions_[size_t(index)];
 
   // 1. Uniform time scaling.
-  BaselineResult result;
+  Prediction result;
   result.trajectory = to_trajectory(motion.active, n);
   result.trajectory.dt = request.dt();
   Matrix& xi = result.trajectory.positions;
@@ -140,17 +139,36 @@ BaselineResult NearestNeighbourPredictor::retarget(int index,
   const GoalSetResult projected =
       projection.project(xi, request.goal, &request.limits, &limit_projection, &ws);
   result.goal_error = (palm_of(model_, xi.col(n - 1)) - request.goal).norm();
-  result.status = result.goal_error <= options_.goal_tolerance ? BaselineStatus::ok
-                                                               : BaselineStatus::goal_not_reached;
+  result.status = result.goal_error <= options_.goal_tolerance ? "ok" : "goal_not_reached";
   result.message = "nearest neighbour '" + motion.name + "' retargeted; goal-set projection " +
                    projected.brief_report();
   return result;
 }
 
-BaselineResult NearestNeighbourPredictor::predict(const PredictionRequest& request,
-                                                  std::string_view exclude) const {
+Prediction NearestNeighbourPredictor::predict(const PredictionRequest& request) const {
+  return predict_excluding(request, {});
+}
+
+Prediction NearestNeighbourPredictor::predict_excluding(const PredictionRequest& request,
+                                                        std::string_view exclude) const {
   const NeighbourMatch match = nearest(request, exclude);
   return retarget(match.index, request);
+}
+
+PredictorEntry nearest_neighbour_entry() {
+  PredictorEntry e;
+  e.name = "nearest-neighbour";
+  e.help = "the training reach closest at start and goal, retargeted";
+  e.make = [](const std::string&, bool, const PredictorContext& context,
+              std::string* why) -> std::unique_ptr<Predictor> {
+    if (context.training == nullptr || context.training->empty()) {
+      *why = "no training motions";
+      return nullptr;
+    }
+    return std::make_unique<NearestNeighbourPredictor>(*context.model,
+                                                       training_motions(*context.training));
+  };
+  return e;
 }
 
 }  // namespace reachcast

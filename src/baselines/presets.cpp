@@ -4,15 +4,7 @@
 
 namespace reachcast {
 
-std::string to_string(Preset preset) {
-  return preset == Preset::aggressive ? "aggressive" : "conservative";
-}
-
-Preset parse_preset(const std::string& name) {
-  if (name == "aggressive") return Preset::aggressive;
-  if (name == "conservative") return Preset::conservative;
-  throw InputError("unknown preset '" + name + "' (valid: aggressive, conservative)");
-}
+Preset parse_preset(const std::string& name) { return parse_enum<Preset>(name, "preset"); }
 
 PresetCost preset_cost(Preset preset) {
   PresetCost cost;
@@ -33,6 +25,14 @@ PresetCost preset_cost(Preset preset) {
   }
   cost.weights.info["preset"] = "\"" + to_string(preset) + "\"";
   return cost;
+}
+
+std::shared_ptr<const FeatureCostFactory> preset_costs(Preset preset) {
+  const PresetCost p = preset_cost(preset);
+  auto features = std::make_shared<const FeatureSet>(p.features);
+  Vector weights = p.weights.effective_weights(*features);
+  return std::make_shared<const FeatureCostFactory>(std::move(features), std::move(weights),
+                                                    p.options);
 }
 
 }  // namespace reachcast

@@ -12,9 +12,6 @@
 #include <optional>
 
 #include "reachcast/baselines/gmm_gmr.hpp"
-#include "reachcast/baselines/min_jerk.hpp"
-#include "reachcast/baselines/nearest_neighbour.hpp"
-#include "reachcast/baselines/request.hpp"
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/parallel.hpp"
@@ -24,6 +21,7 @@
 #include "reachcast/learning/learn.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
+#include "reachcast/prediction/registry.hpp"
 
 namespace reachcast {
 namespace {
@@ -70,28 +68,6 @@ std::vector<fs::path> csv_files(const fs::path& dir) {
   return files;
 }
 
-/// The re-planner's executed grid: round(duration / 0.01) steps (at least 2).
-int grid_waypoints(double duration) {
-  return int(std::max<long long>(2, std::llround(duration / 0.01))) + 1;
-}
-
-PredictionRequest request_of(const RecordedReach& reach,
-                             const Scene* scene,
-                             const JointLimits& limits) {
-  PredictionRequest r;
-  r.start = reach.start;
-  r.history = reach.history;
-  r.goal = reach.goal;
-  r.duration = reach.duration;
-  r.has_partner = reach.has_partner;
-  if (reach.has_partner) r.partner = reach.partner.positions.col(0);
-  r.scene = scene;
-  // As predict_reach: a recorded start is feasible even where the training data never went.
-  r.limits = limits_including(limits, reach.start, 0.01);
-  r.num_waypoints = grid_waypoints(reach.duration);
-  return r;
-}
-
 std::string file_safe(const std::string& name) {
   std::string out;
   for (char c : name) {
@@ -99,22 +75,6 @@ std::string file_safe(const std::string& name) {
   }
   return out.empty() ? std::string("motion") : out;
 }
-
-/// One row to compute.
-struct Task {
-  int method = 0;  // into the parsed methods
-  bool replan = false;
-  int motion = 0;
-  int run = 0;
-  int row = 0;        // into the result rows (canonical order)
-  double cost = 1.0;  // rough relative cost, for the ETA
-};
-
-/// Output of a task besides its row.
-struct TaskOutput {
-  Matrix palm;  // 3 × N palm path (plotted motions, run 0)
-  int recognised = std::numeric_limits<int>::min();
-};
 
 /// Refuses an output folder that cannot be used, before any work.
 void check_output(const std::string& out_dir, bool force) {
@@ -138,18 +98,6 @@ void prepare_output(const std::string& out_dir, bool force) {
 }
 
 }  // namespace
-
-void ExperimentOptions::validate() const {
-  check_input(runs >= 1, "--runs: ", runs, ", expected at least 1");
-  check_input(threads >= 0, "--threads: ", threads, ", expected 0 (all cores) or more");
-  check_input(samples >= 1, "--samples: ", samples, ", expected at least 1");
-  parse_regularizer(regularizer);
-  check_input(max_iterations >= 1, "--iterations: ", max_iterations, ", expected at least 1");
-  check_input(replan_iterations >= 0, "--replan-iterations: ", replan_iterations,
-              ", expected 0 (same as --iterations) or more");
-  check_input(plot_motions >= 0, "plot_motions: ", plot_motions, ", expected 0 or more");
-  parse_methods(methods);
-}
 
 std::vector<LoadedPair> load_training_pairs(const std::string& dir, const HumanModel& model) {
   const fs::path root(dir);
@@ -213,13 +161,145 @@ std::vector<TestMotion> load_test_motions(const std::string& dir,
   return motions;
 }
 
+namespace {
+
+/// A test motion made ready for prediction: its request and what it is scored against.
+struct TestReach {
+  PredictionRequest request;  ///< partner set by bind(); observed empty
+  Motion recorded;            ///< the active recording in the limits' lift, its stored frames
+  bool has_partner = false;
+  /// The recordings as read, for observed prefixes: a classifier fitted on training recordings
+  /// classifies in their lift, not in the limits'.
+  Motion raw_active, raw_partner;
+};
+
+/// The first `until` seconds of a motion: its frames before `until` and a frame interpolated at
+/// exactly `until` (a motion no longer than `until` is returned whole).
+Motion motion_prefix(const Motion& motion, double until) {
+  if (motion.duration() <= until) return motion;
+  Index count = 0;
+  while (count < motion.num_frames() && motion.times[count] < until) ++count;
+  Motion out;
+  out.name = motion.name;
+  out.times.resize(count + 1);
+  out.positions.resize(kNumDof, count + 1);
+  out.times.head(count) = motion.times.head(count);
+  out.positions.leftCols(count) = motion.positions.leftCols(count);
+  out.times[count] = until;
+  out.positions.col(count) = sample_motion_at(motion, until);
+  return out;
+}
+
+/// One row to compute.
+struct Task {
+  int condition = 0;  // into the conditions
+  int motion = 0;
+  int run = 0;
+  int row = 0;        // into the result rows (canonical order)
+  double cost = 1.0;  // rough relative cost, for the ETA
+};
+
+/// A method with or without re-planning, and its predictor.
+struct Condition {
+  std::string method;
+  bool replan = false;
+  std::unique_ptr<Predictor> predictor;
+  std::string weights_status = "ok";  // learned methods: the learning's status
+};
+
+/// Output of a task besides its row.
+struct TaskOutput {
+  Matrix palm;  // 3 × N palm path (plotted motions, run 0)
+  int recognised = -1;
+};
+
+}  // namespace
+
+const ExperimentOptions& experiment_defaults() {
+  static const ExperimentOptions defaults;
+  return defaults;
+}
+
+std::string condition_name(const std::string& method, bool replan) {
+  return method + (replan ? "-replan" : "-noreplan");
+}
+
+ExperimentOptions ExperimentOptions::original_2016() {
+  ExperimentOptions o;
+  const StompOptions original = StompOptions::original_2016();
+  o.stomp.seed_timing = original.seed_timing;
+  o.stomp.limits_in_sampling_metric = original.limits_in_sampling_metric;
+  o.learn.sampler = SamplerOptions::original_2016();
+  return o;
+}
+
+const OptionTable<ExperimentOptions>& ExperimentOptions::fields() {
+  static const OptionTable<ExperimentOptions> table = [] {
+    using S = ExperimentOptions;
+    OptionTable<S> t;
+    t.field("runs", &S::runs, "runs per test motion of the stochastic methods")
+        .field("seed", &S::seed, "seed of the predictions")
+        .field("threads", &S::threads, "worker threads (0 = all cores)")
+        .field("methods", &S::methods,
+               "methods to compare, comma-separated: " + predictors().names())
+        .field("replan_rows", &S::replan_rows, "also the re-planning rows")
+        .field("weights_noreplan", &S::weights_noreplan,
+               "weights JSON for the single-plan rows of the learned methods instead of learning")
+        .field("weights_replan", &S::weights_replan,
+               "weights JSON for the re-planning rows of the learned methods instead of learning")
+        .field("force", &S::force, "overwrite an existing output folder")
+        .field("plot_motions", &S::plot_motions, "test motions whose palm paths are plotted")
+        .nested("stomp", &S::stomp)
+        .nested("replan", &S::replan, {"replan"})
+        .nested("learn", &S::learn, {"demos.cut", "threads"})
+        .flag("runs", {"--runs"})
+        .flag("seed", {"--seed"})
+        .flag("threads", {"--threads"})
+        .flag("methods", {"--methods"})
+        .flag("replan_rows", {"--no-replan-rows", OptionFlag::Style::sets_false})
+        .flag("weights_noreplan", {"--weights-noreplan"})
+        .flag("weights_replan", {"--weights-replan"})
+        .flag("force", {"--force", OptionFlag::Style::sets_true})
+        .flag("learn.sampler.samples", {"--samples"})
+        .flag("learn.regularizer", {"--regularizer"})
+        .flag("stomp.max_iterations", {"--iterations"})
+        .flag("replan.replan_iterations", {"--replan-iterations"});
+    return t;
+  }();
+  return table;
+}
+
+void ExperimentOptions::validate() const {
+  check_option(runs >= 1 && runs <= 1000, "runs: ", runs, ", expected 1 to 1000");
+  check_option(threads >= 0 && threads <= 1024, "threads: ", threads,
+               ", expected 0 (all cores) to 1024");
+  check_option(plot_motions >= 0, "plot_motions: ", plot_motions, ", expected 0 or more");
+  check_option(stomp.max_iterations >= 1, "stomp.max_iterations: ", stomp.max_iterations,
+               ", expected at least 1");
+  check_option(!methods.empty(), "methods: empty list, expected one or more of ",
+               predictors().names());
+  for (size_t i = 0; i < methods.size(); ++i) {
+    predictors().find(methods[i]);
+    for (size_t j = 0; j < i; ++j) {
+      check_option(methods[i] != methods[j], "methods: '", methods[i],
+                   "' is listed twice, expected each method once");
+    }
+  }
+  for (const auto* file : {&weights_noreplan, &weights_replan}) {
+    check_option(file->empty() || fs::is_regular_file(*file), "weights file '", bounded_text(*file),
+                 "' is not a readable file, expected a weights JSON");
+  }
+  stomp.validate();
+  replan.validate();
+  learn.validate();
+}
+
 ExperimentResult run_experiment(const ExperimentInput& input,
                                 const HumanModel& model,
                                 const ExperimentOptions& options,
                                 const std::string& out_dir) {
   options.validate();
   check_output(out_dir, options.force);
-  std::vector<MethodSpec> methods = parse_methods(options.methods);
   check_input(!input.train.empty(), input.protocol, ": no training pair in ", input.train_source,
               ", expected at least one");
   check_input(!input.test.empty(), input.protocol, ": no test motion in ", input.test_source,
@@ -235,48 +315,45 @@ ExperimentResult run_experiment(const ExperimentInput& input,
   const Scene* scene = input.scene_path.empty() ? nullptr : &input.scene;
   const fs::path out(out_dir);
 
-  // Methods that cannot run here are dropped with a warning, before any work.
-  if (!scene) {
-    const auto gmm = std::remove_if(methods.begin(), methods.end(),
-                                    [](const MethodSpec& m) { return m.is_gmm(); });
-    if (gmm != methods.end()) {
-      result.warnings.push_back(
-          "no scene: the GMM-GMR rows are skipped (their goal classes are the scene's boxes)");
-      methods.erase(gmm, methods.end());
-    }
-    check_input(!methods.empty(), input.protocol,
-                ": only GMM-GMR methods given and no --scene, expected a scene for their classes");
-  }
-
   // Every method's joint limits: the training active recordings, never test data.
-  std::vector<Recording> train_active, train_partner;
-  for (const auto& p : input.train) {
-    train_active.push_back(p.active);
-    train_partner.push_back(p.partner);
-  }
+  std::vector<Recording> train_active;
+  for (const auto& p : input.train) train_active.push_back(p.active);
   JointLimits limits = derive_joint_limits(train_active, model);
   limits.source = "derived from the active recordings of " + input.train_source;
 
-  std::vector<RecordedReach> reaches;
+  // The test reaches: a recorded start is feasible even where the training data never went, so
+  // the limits are widened to contain it (1 cm / 0.01 rad).
+  std::vector<TestReach> reaches(input.test.size());
   int partner_free = 0;
-  for (const auto& t : input.test) {
-    reaches.push_back(
-        recorded_reach(model, t.active, t.has_partner ? &t.partner : nullptr, scene, limits));
-    reaches.back().name = t.name;
-    // A goal out of reach is invalid input: refuse it before hours of work, not after.
-    validate_request(model, request_of(reaches.back(), scene, limits));
+  for (size_t m = 0; m < input.test.size(); ++m) {
+    const TestMotion& t = input.test[m];
+    TestReach& reach = reaches[m];
+    RecordedReach recorded =
+        recorded_reach(model, t.active, t.has_partner ? &t.partner : nullptr, scene, limits);
+    recorded.request.name = t.name;
+    reach.request = std::move(recorded.request);
+    reach.recorded = std::move(recorded.recorded);
+    reach.raw_active = to_motion(t.active);
+    reach.has_partner = t.has_partner;
+    if (t.has_partner) reach.raw_partner = *reach.request.partner;
     partner_free += !t.has_partner;
+    // A goal out of reach is invalid input: refuse it before hours of work, not after.
+    validate_request(model, reach.request);
   }
   prepare_output(out_dir, options.force);
 
-  auto has = [&](MethodKind kind) {
-    return std::any_of(methods.begin(), methods.end(),
-                       [&](const MethodSpec& m) { return m.kind == kind; });
-  };
-
-  // Learned weights: whole demonstrations for single plans, cut ones for re-planning.
-  std::optional<CostSpec> ioc_single, ioc_replan;
-  std::string ioc_single_status = "ok", ioc_replan_status = "ok";
+  // Learned weights (only if a learned method is compared): whole demonstrations for single
+  // plans, cut ones for re-planning.
+  bool learned_methods = false;
+  for (const auto& m : options.methods) learned_methods |= predictors().find(m).learns;
+  PredictorContext context;
+  context.model = &model;
+  context.training = &input.train;
+  context.scene = scene;
+  context.stomp = options.stomp;
+  context.replan = options.replan;
+  context.threads = options.threads;
+  std::string single_status = "ok", replan_status = "ok";
   auto learn = [&](bool cut, const std::string& file, std::string* status) {
     const std::string& given = cut ? options.weights_replan : options.weights_noreplan;
     if (!given.empty()) {
@@ -285,14 +362,10 @@ ExperimentResult run_experiment(const ExperimentInput& input,
       result.learning.push_back(std::string(cut ? "re-planning" : "single-plan") +
                                 " weights read from " + given + " -> " + file);
       say(result.learning.back());
-      return cost_from_weights(weights);
+      return std::make_shared<const FeatureWeights>(std::move(weights));
     }
-    LearnOptions lo;
+    LearnOptions lo = options.learn;
     lo.demos.cut = cut;
-    lo.sampler.samples = options.samples;
-    lo.sampler.seed = options.learn_seed;
-    lo.sampler.limits_in_sampling_metric = options.sampler_limits_in_sampling_metric;
-    lo.regularizer = options.regularizer;
     lo.threads = options.threads;
     const std::string tag = cut ? "learn (cut, for re-planning): " : "learn (whole motions): ";
     lo.progress = [&](const std::string& line) { say(tag + line); };
@@ -305,99 +378,81 @@ ExperimentResult run_experiment(const ExperimentInput& input,
     say(result.learning.back());
     *status = to_string(learned.status);
     if (!learned.usable()) {
-      result.warnings.push_back(tag + "weights not usable (" + *status + "); the ioc rows say so");
+      result.warnings.push_back(tag + "weights not usable (" + *status +
+                                "); the learned rows say so");
     }
-    return cost_from_weights(weights);
+    return std::make_shared<const FeatureWeights>(std::move(weights));
   };
-  if (has(MethodKind::ioc)) {
-    ioc_single = learn(false, "weights-noreplan.json", &ioc_single_status);
-    if (options.replan_rows) ioc_replan = learn(true, "weights-replan.json", &ioc_replan_status);
-  }
-  const CostSpec aggressive = cost_from_preset(Preset::aggressive);
-  const CostSpec conservative = cost_from_preset(Preset::conservative);
-
-  std::unique_ptr<NearestNeighbourPredictor> neighbour;
-  if (has(MethodKind::nearest_neighbour)) {
-    neighbour = std::make_unique<NearestNeighbourPredictor>(model, training_motions(input.train));
-  }
-
-  // GMM-GMR: classes are the goal regions of the final palms.
-  std::vector<int> test_labels(input.test.size(), -1);
-  std::unique_ptr<GmmGmrPredictor> gmm_active, gmm_joint;
-  if (has(MethodKind::gmm_gmr) || has(MethodKind::gmm_gmr_joint)) {
-    std::vector<int> labels;
-    for (const auto& r : train_active) labels.push_back(goal_class(model, *scene, r));
-    for (size_t i = 0; i < input.test.size(); ++i) {
-      test_labels[i] = goal_class(model, *scene, input.test[i].active);
+  if (learned_methods) {
+    context.weights_single = learn(false, "weights-noreplan.json", &single_status);
+    if (options.replan_rows) {
+      context.weights_replan = learn(true, "weights-replan.json", &replan_status);
     }
-    GmmGmrOptions go;
-    go.threads = options.threads;
-    auto fit = [&](bool joint) {
-      const auto t0 = Clock::now();
-      auto p = std::make_unique<GmmGmrPredictor>(
-          GmmGmrPredictor::fit(train_active, joint ? &train_partner : nullptr, labels, go));
-      say(std::string("GMM-GMR (") + (joint ? "joint" : "active") +
-          "): " + std::to_string(p->labels().size()) + " classes, " + p->message() + ", " +
-          fixed(since(t0), 1) + " s");
-      if (!p->usable()) {
-        result.warnings.push_back(std::string("GMM-GMR (") + (joint ? "joint" : "active") +
-                                  ") not usable, its rows are skipped: " + p->message());
-        p.reset();
-      }
-      return p;
-    };
-    if (has(MethodKind::gmm_gmr)) gmm_active = fit(false);
-    if (has(MethodKind::gmm_gmr_joint)) gmm_joint = fit(true);
   }
 
-  StompOptions so;
-  so.max_iterations = options.max_iterations;
-  so.seed_timing = options.seed_timing;
-  so.end_at_rest = options.end_at_rest;
-  so.limits_in_sampling_metric = options.limits_in_sampling_metric;
-  if (!options.converge) so.convergence_tolerance = 0.0;
-  so.num_threads = 1;  // the rows are the parallel work
-  so.seed = options.seed;
-  const GoalSetStomp stomp(model, so);
+  // The conditions: every method, with re-planning rows where it re-plans. A method that cannot
+  // run here (e.g. no scene for GMM-GMR's classes) is skipped with a warning, before any row.
+  std::vector<Condition> conditions;
+  std::vector<std::string> methods;
+  for (const auto& name : options.methods) {
+    const PredictorEntry& entry = predictors().find(name);
+    bool any = false;
+    for (bool replan : {false, true}) {
+      if (replan && (!entry.can_replan || !options.replan_rows)) continue;
+      std::string why;
+      std::unique_ptr<Predictor> predictor = entry.make(name, replan, context, &why);
+      if (!predictor) {
+        result.warnings.push_back(condition_name(name, replan) + " skipped: " + why);
+        continue;
+      }
+      Condition c;
+      c.method = name;
+      c.replan = replan;
+      c.predictor = std::move(predictor);
+      if (entry.learns) c.weights_status = replan ? replan_status : single_status;
+      conditions.push_back(std::move(c));
+      any = true;
+    }
+    if (any) methods.push_back(name);
+  }
+  check_input(!conditions.empty(), input.protocol,
+              ": none of the methods can run here, expected at least one (see the warnings: ",
+              result.warnings.empty() ? std::string() : result.warnings.back(), ")");
 
   // Rows in canonical order: method, replan no/yes, motion, run.
   std::vector<Task> tasks;
-  int skipped_joint = 0;
-  for (int mi = 0; mi < int(methods.size()); ++mi) {
-    const MethodSpec& method = methods[size_t(mi)];
-    if (method.kind == MethodKind::gmm_gmr && !gmm_active) continue;
-    if (method.kind == MethodKind::gmm_gmr_joint && !gmm_joint) continue;
-    for (bool replan : {false, true}) {
-      if (replan && (!method.stochastic() || !options.replan_rows)) continue;
-      for (int m = 0; m < int(input.test.size()); ++m) {
-        if (method.kind == MethodKind::gmm_gmr_joint && !input.test[size_t(m)].has_partner) {
-          skipped_joint++;
-          continue;
+  int skipped_partner = 0;
+  for (int ci = 0; ci < int(conditions.size()); ++ci) {
+    const Predictor& p = *conditions[size_t(ci)].predictor;
+    for (int m = 0; m < int(reaches.size()); ++m) {
+      if (p.needs_partner() && !reaches[size_t(m)].has_partner) {
+        skipped_partner++;
+        continue;
+      }
+      const int runs = p.stochastic() ? options.runs : 1;
+      for (int k = 0; k < runs; ++k) {
+        Task t{ci, m, k, int(tasks.size()), 0.05};
+        if (p.stochastic()) {
+          const double plans = p.replans() ? reaches[size_t(m)].request.duration / 0.1 : 0.0;
+          const double ratio =
+              options.replan.replan_iterations > 0
+                  ? double(options.replan.replan_iterations) / options.stomp.max_iterations
+                  : 1.0;
+          t.cost = 1.0 + plans * ratio;
         }
-        const int runs = method.stochastic() ? options.runs : 1;
-        for (int k = 0; k < runs; ++k) {
-          Task t{mi, replan, m, k, int(tasks.size()), 0.05};
-          if (method.stochastic()) {
-            const double plans = replan ? reaches[size_t(m)].duration / 0.1 : 0.0;
-            const double ratio = options.replan_iterations > 0
-                                     ? double(options.replan_iterations) / options.max_iterations
-                                     : 1.0;
-            t.cost = 1.0 + plans * ratio;
-          }
-          tasks.push_back(t);
-        }
+        tasks.push_back(t);
       }
     }
   }
-  if (skipped_joint > 0) {
-    result.warnings.push_back(std::to_string(skipped_joint) +
-                              " gmm-gmr-joint row(s) skipped: test motion without a partner");
+  if (skipped_partner > 0) {
+    result.warnings.push_back(std::to_string(skipped_partner) +
+                              " row(s) of methods that need the partner skipped: test motion "
+                              "without a partner");
   }
   result.rows.resize(tasks.size());
   std::vector<TaskOutput> outputs(tasks.size());
-  for (const auto& t : tasks) {
-    fs::create_directories(out / "predictions" /
-                           condition_name(methods[size_t(t.method)].name, t.replan));
+  for (const auto& c : conditions) {
+    fs::create_directories(out / "predictions" / condition_name(c.method, c.replan));
   }
 
   // Expensive rows first, so the last ones to finish are short.
@@ -420,56 +475,37 @@ ExperimentResult run_experiment(const ExperimentInput& input,
 
   parallel_for(int(tasks.size()), options.threads, [&](int item, int) {
     const Task& task = tasks[size_t(order[size_t(item)])];
-    const MethodSpec& method = methods[size_t(task.method)];
-    const RecordedReach& reach = reaches[size_t(task.motion)];
-    const TestMotion& test = input.test[size_t(task.motion)];
+    const Condition& condition = conditions[size_t(task.condition)];
+    const Predictor& predictor = *condition.predictor;
+    const TestReach& reach = reaches[size_t(task.motion)];
     const auto t0 = Clock::now();
-    Trajectory predicted;
-    std::string status;
-    TaskOutput& output = outputs[size_t(task.row)];
 
-    if (method.stochastic()) {
-      const CostSpec* cost = &aggressive;
-      std::string weights_status = "ok";
-      if (method.kind == MethodKind::conservative) cost = &conservative;
-      if (method.kind == MethodKind::ioc) {
-        cost = task.replan ? &*ioc_replan : &*ioc_single;
-        weights_status = task.replan ? ioc_replan_status : ioc_single_status;
-      }
-      ReplanOptions ro;
-      ro.replan = task.replan;
-      ro.replan_iterations = options.replan_iterations;
-      const std::uint64_t seed =
-          RandomStream(options.seed, std::uint64_t(task.motion), std::uint64_t(task.run))
-              .next_u64();
-      const ReplanResult r = predict_reach(stomp, reach, *cost, limits, scene, ro, seed);
-      predicted = r.executed;
-      status = to_string(r.status);
-      if (weights_status != "ok") status += "+weights_" + weights_status;
-    } else if (method.kind == MethodKind::min_jerk) {
-      const BaselineResult b = predict_min_jerk(model, request_of(reach, scene, limits));
-      predicted = b.trajectory;
-      status = to_string(b.status);
-    } else if (method.kind == MethodKind::nearest_neighbour) {
-      const BaselineResult b = neighbour->predict(request_of(reach, scene, limits));
-      predicted = b.trajectory;
-      status = to_string(b.status);
-    } else {
-      const GmmGmrPredictor& gmm = method.kind == MethodKind::gmm_gmr ? *gmm_active : *gmm_joint;
-      predicted = gmm.predict(test.active, test.has_partner ? &test.partner : nullptr,
-                              method.prefix, grid_waypoints(reach.duration), &output.recognised);
-      status = "ok";
+    PredictionRequest request = reach.request;
+    if (predictor.stochastic()) {
+      request.seed = RandomStream(options.seed, std::uint64_t(task.motion), std::uint64_t(task.run))
+                         .next_u64();
     }
+    if (predictor.observed_fraction() > 0) {
+      const double until = predictor.observed_fraction() * request.duration;
+      request.observed = motion_prefix(reach.raw_active, until);
+      if (reach.has_partner) request.observed_partner = motion_prefix(reach.raw_partner, until);
+    }
+    const Prediction prediction = predictor.predict(request);
+    std::string status = prediction.status;
+    if (condition.weights_status != "ok") status += "+weights_" + condition.weights_status;
+    TaskOutput& output = outputs[size_t(task.row)];
+    output.recognised = prediction.recognised;
 
     ScoreRow& row = result.rows[size_t(task.row)];
-    row.method = method.name;
-    row.replan = task.replan;
-    row.motion = test.name;
+    row.method = condition.method;
+    row.replan = condition.replan;
+    row.motion = request.name;
     row.run = task.run;
+    const Trajectory& predicted = prediction.trajectory;
     if (predicted.positions.allFinite() && predicted.num_waypoints() >= 2) {
       row.scores = score_prediction(model, reach.recorded, predicted);
-      write_configuration_csv((out / "predictions" / condition_name(method.name, task.replan) /
-                               (test.name + "-run" + std::to_string(task.run) + ".csv"))
+      write_configuration_csv((out / "predictions" / condition_name(row.method, row.replan) /
+                               (row.motion + "-run" + std::to_string(task.run) + ".csv"))
                                   .string(),
                               predicted);
       if (task.run == 0 && task.motion < options.plot_motions) {
@@ -491,7 +527,7 @@ ExperimentResult run_experiment(const ExperimentInput& input,
     const double elapsed = since(rows_started);
     const double eta = elapsed * (total_cost - done_cost) / std::max(done_cost, 1e-9);
     say("[" + std::to_string(done) + "/" + std::to_string(tasks.size()) + "] " +
-        condition_name(method.name, task.replan) + " " + test.name + " run " +
+        condition_name(row.method, row.replan) + " " + row.motion + " run " +
         std::to_string(task.run) + ": " + status + ", DTW task " + fixed(row.scores.dtw_task, 2) +
         ", joints " + fixed(row.scores.dtw_joints, 2) + " (" + fixed(row.seconds, 2) +
         " s) | elapsed " + clock_text(since(started)) + ", ETA " + clock_text(eta));
@@ -499,22 +535,24 @@ ExperimentResult run_experiment(const ExperimentInput& input,
 
   for (const auto& row : result.rows) result.failed_rows += row.status != "ok";
 
-  // GMM-GMR early classification against the goal regions.
-  for (const auto& method : methods) {
-    if (!method.is_gmm()) continue;
+  // Goal classification of the methods that classify the reach (recognised goal classes),
+  // against the obstacle holding each recorded goal.
+  for (int ci = 0; ci < int(conditions.size()); ++ci) {
     ClassificationAccuracy a;
-    a.method = method.name;
-    a.prefix = method.prefix;
+    a.method = conditions[size_t(ci)].method;
+    a.prefix = conditions[size_t(ci)].predictor->observed_fraction();
+    bool classifies = false;
     for (const auto& t : tasks) {
-      if (methods[size_t(t.method)].name != method.name) continue;
+      if (t.condition != ci) continue;
+      const int recognised = outputs[size_t(t.row)].recognised;
+      classifies |= recognised >= 0;
       a.total++;
-      a.correct += outputs[size_t(t.row)].recognised == test_labels[size_t(t.motion)];
+      a.correct += recognised >= 0 && recognised == reaches[size_t(t.motion)].request.goal_obstacle;
     }
-    if (a.total > 0) result.accuracy.push_back(a);
+    if (classifies && a.total > 0) result.accuracy.push_back(a);
   }
 
   // Palm paths of the first test motions.
-  KinematicsData fk;
   for (int m = 0; m < std::min(int(input.test.size()), options.plot_motions); ++m) {
     PathPlot plot;
     plot.motion = input.test[size_t(m)].name;
@@ -523,7 +561,8 @@ ExperimentResult run_experiment(const ExperimentInput& input,
     plot.recorded = points.middleRows<3>(3 * int(Point::palm));
     for (const auto& t : tasks) {
       if (t.motion != m || t.run != 0 || outputs[size_t(t.row)].palm.cols() == 0) continue;
-      plot.conditions.push_back(condition_name(methods[size_t(t.method)].name, t.replan));
+      const Condition& c = conditions[size_t(t.condition)];
+      plot.conditions.push_back(condition_name(c.method, c.replan));
       plot.predicted.push_back(outputs[size_t(t.row)].palm);
     }
     result.paths.push_back(std::move(plot));
@@ -532,35 +571,18 @@ ExperimentResult run_experiment(const ExperimentInput& input,
 
   // Files.
   write_file_atomically((out / "scores.csv").string(), scores_csv(result.rows));
-  ReportContext context;
-  context.protocol = input.protocol;
-  std::string method_list;
-  for (const auto& m : methods) {
-    context.methods.push_back(m.name);
-    method_list += (method_list.empty() ? "" : ", ") + m.name;
+  const std::vector<OptionLine> option_lines =
+      ExperimentOptions::fields().lines(options, experiment_defaults());
+  write_file_atomically((out / "options.json").string(), options_json(option_lines) + "\n");
+  ReportContext report;
+  report.protocol = input.protocol;
+  report.methods = methods;
+  report.option_lines.push_back("all options: options.json");
+  for (const auto& line : option_lines) {
+    if (!line.is_default) report.option_lines.push_back(line.key + ": " + line.value);
   }
-  context.option_lines = {
-      "runs: " + std::to_string(options.runs) +
-          " (stochastic methods; deterministic ones run once, row written for run 0)",
-      "seed: " + std::to_string(options.seed) +
-          " (run k of test motion m: RandomStream(seed, m, k).next_u64())",
-      "threads: " + std::to_string(options.threads) + " (results do not depend on it)",
-      "IOC samples per demonstration: " + std::to_string(options.samples) + ", sampler seed " +
-          std::to_string(options.learn_seed) + ", regulariser " + options.regularizer +
-          (options.sampler_limits_in_sampling_metric ? ", sample limits in the sampling metric"
-                                                     : ", sample limits in the original's metric"),
-      "STOMP iterations: " + std::to_string(options.max_iterations) + ", re-plan iterations: " +
-          (options.replan_iterations > 0 ? std::to_string(options.replan_iterations)
-                                         : std::string("same")) +
-          ", seed timing: " + to_string(options.seed_timing) +
-          (options.converge ? ", early stop on convergence" : ", no early stop") +
-          (options.end_at_rest ? ", free end at rest" : ", free end (original's)") +
-          (options.limits_in_sampling_metric ? ", joint limits in the sampling metric"
-                                             : ", joint limits in the original's metric"),
-      std::string("re-planning rows: ") + (options.replan_rows ? "yes" : "no"),
-      "methods: " + method_list,
-  };
-  context.data_lines = {
+  if (report.option_lines.size() == 1) report.option_lines.push_back("every option at its default");
+  report.data_lines = {
       "training: " + input.train_source + " (" + std::to_string(input.train.size()) + " pairs)",
       "test: " + input.test_source + " (" + std::to_string(input.test.size()) + " motions, " +
           std::to_string(partner_free) + " without partner)",
@@ -570,18 +592,18 @@ ExperimentResult run_experiment(const ExperimentInput& input,
           ", not ok: " + std::to_string(result.failed_rows),
       "wall time: " + clock_text(result.seconds) + " (learning and predictions)",
   };
-  context.notes = input.notes;
-  context.plots = {"plots/dtw_task.svg", "plots/dtw_joints.svg"};
+  report.notes = input.notes;
+  report.plots = {"plots/dtw_task.svg", "plots/dtw_joints.svg"};
   write_file_atomically((out / "plots" / "dtw_task.svg").string(),
-                        dtw_distribution_svg(result.rows, context.methods, 0));
+                        dtw_distribution_svg(result.rows, report.methods, 0));
   write_file_atomically((out / "plots" / "dtw_joints.svg").string(),
-                        dtw_distribution_svg(result.rows, context.methods, 1));
+                        dtw_distribution_svg(result.rows, report.methods, 1));
   for (const auto& plot : result.paths) {
     const std::string file = "plots/paths-" + file_safe(plot.motion) + ".svg";
     write_file_atomically((out / file).string(), palm_paths_svg(plot));
-    context.plots.push_back(file);
+    report.plots.push_back(file);
   }
-  write_file_atomically((out / "report.md").string(), report_markdown(context, result));
+  write_file_atomically((out / "report.md").string(), report_markdown(report, result));
   say("wrote " + out_dir + " (" + std::to_string(result.rows.size()) + " rows, " +
       clock_text(result.seconds) + ")");
   return result;
@@ -693,6 +715,48 @@ ExperimentResult run_interference(const std::string& train_dir,
       "motions without a partner are never selected): " +
       list + ".");
   return run_experiment(input, model, options, out_dir);
+}
+
+ExperimentResult run_demo(const std::string& data_dir,
+                          const HumanModel& model,
+                          const DemoOptions& options,
+                          const std::string& out_dir,
+                          const std::function<void(const std::string&)>& announce) {
+  const fs::path root(data_dir);
+  ExperimentInput input;
+  input.protocol = "generalization";
+  input.scene_path = (root / "scene.json").string();
+  input.scene = Scene::load(input.scene_path);
+  const auto pairs = load_training_pairs(root.string(), model);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (i % 4 == 3) {
+      TestMotion t;
+      t.name = pairs[i].name;
+      t.active = pairs[i].active;
+      t.partner = pairs[i].partner;
+      t.has_partner = true;
+      input.test.push_back(std::move(t));
+    } else {
+      input.train.push_back(pairs[i]);
+    }
+  }
+  input.train_source = input.test_source = root.string();
+  input.notes.push_back("demo: every fourth embedded pair is a test motion, the others train");
+  ExperimentOptions o;
+  o.runs = 1;
+  o.seed = options.seed;
+  o.threads = options.threads;
+  o.learn.sampler.samples = options.samples;
+  o.stomp.max_iterations = 100;
+  o.replan.replan_iterations = 30;
+  o.force = true;
+  o.progress = options.progress;
+  if (announce) {
+    announce("reachcast demo: " + std::to_string(input.train.size()) + " training and " +
+             std::to_string(input.test.size()) + " test reaches from " + root.string() +
+             "; learning, predicting with ioc and the baselines, scoring (progress on stderr)");
+  }
+  return run_experiment(input, model, o, out_dir);
 }
 
 }  // namespace reachcast

@@ -387,4 +387,24 @@ std::string palm_paths_svg(const PathPlot& plot) {
   return doc.str();
 }
 
+std::string condition_means_table(const ExperimentResult& result) {
+  std::map<std::string, std::vector<double>> task, joints;
+  std::vector<std::string> order;
+  for (const auto& row : result.rows) {
+    const std::string key = row.method + (row.replan ? " (re-planning)" : "");
+    if (!task.count(key)) order.push_back(key);
+    task[key].push_back(row.scores.dtw_task);
+    joints[key].push_back(row.scores.dtw_joints);
+  }
+  char line[96];
+  std::snprintf(line, sizeof line, "%-30s%12s%12s\n", "method", "DTW task", "DTW joints");
+  std::string out = line;
+  for (const auto& key : order) {
+    std::snprintf(line, sizeof line, "%-30s%12.2f%12.2f\n", key.c_str(), summarize(task[key]).mean,
+                  summarize(joints[key]).mean);
+    out += line;
+  }
+  return out;
+}
+
 }  // namespace reachcast

@@ -44,22 +44,30 @@ void dt_statistics(const std::vector<double>& time, RecordingReport* report) {
 
 // Positions at `times` (non-decreasing, within [0, duration]) by linear
 // interpolation.
-Matrix interpolate(const Recording& r, const std::vector<double>& times) {
-  Matrix out(kNumDof, Index(times.size()));
-  const Index frames = r.num_frames();
+// Linear interpolation of frames at `frame_times` at the ascending `times` (clamped to the span).
+template <class FrameTimes>
+Matrix interpolate_frames(const FrameTimes& frame_times,
+                          const Matrix& positions,
+                          const std::vector<double>& times) {
+  Matrix out(positions.rows(), Index(times.size()));
+  const Index frames = positions.cols();
   Index k = 0;  // segment [k, k + 1]
   for (size_t i = 0; i < times.size(); ++i) {
     if (frames == 1) {
-      out.col(Index(i)) = r.positions.col(0);
+      out.col(Index(i)) = positions.col(0);
       continue;
     }
     const double t = times[i];
-    while (k + 2 < frames && r.time[size_t(k) + 1] <= t) ++k;
-    const double t0 = r.time[size_t(k)], t1 = r.time[size_t(k) + 1];
+    while (k + 2 < frames && frame_times[size_t(k) + 1] <= t) ++k;
+    const double t0 = frame_times[size_t(k)], t1 = frame_times[size_t(k) + 1];
     const double s = std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
-    out.col(Index(i)) = (1 - s) * r.positions.col(k) + s * r.positions.col(k + 1);
+    out.col(Index(i)) = (1 - s) * positions.col(k) + s * positions.col(k + 1);
   }
   return out;
+}
+
+Matrix interpolate(const Recording& r, const std::vector<double>& times) {
+  return interpolate_frames(r.time, r.positions, times);
 }
 
 // .csv files of a folder by frame-range prefix.
@@ -277,6 +285,11 @@ Recording resample(const Recording& recording, double dt) {
   out.report = recording.report;
   dt_statistics(out.time, &out.report);
   return out;
+}
+
+Matrix interpolate(const Motion& motion, const std::vector<double>& times) {
+  check_input(motion.num_frames() >= 1, motion.name, ": no frame to interpolate");
+  return interpolate_frames(motion.times, motion.positions, times);
 }
 
 Trajectory to_trajectory(const Recording& recording, int num_waypoints) {

@@ -10,6 +10,19 @@
 
 namespace reachcast {
 
+const OptionTable<CrossValidationOptions>& CrossValidationOptions::fields() {
+  static const OptionTable<CrossValidationOptions> table = [] {
+    using S = CrossValidationOptions;
+    OptionTable<S> t;
+    t.field("regularizers", &S::regularizers, "candidate regularisers theta")
+        .field("folds", &S::folds, "folds (whole recordings held out)")
+        .nested("ioc", &S::ioc)
+        .field("threads", &S::threads, "parallel jobs (0 = all cores)");
+    return t;
+  }();
+  return table;
+}
+
 void CrossValidationOptions::validate() const {
   check_argument(!regularizers.empty(),
                  "CrossValidationOptions::regularizers: empty (expected at least one value)");

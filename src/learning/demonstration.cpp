@@ -64,6 +64,21 @@ Trajectory interpolate(const Motion& motion, Index n, double t_begin, double t_e
 
 }  // namespace
 
+const OptionTable<DemonstrationOptions>& DemonstrationOptions::fields() {
+  static const OptionTable<DemonstrationOptions> table = [] {
+    using S = DemonstrationOptions;
+    OptionTable<S> t;
+    t.field("num_waypoints", &S::num_waypoints, "waypoints N of a demonstration")
+        .field("cut", &S::cut, "also learn from the sub-motions starting every cut_step")
+        .field("cut_step", &S::cut_step, "time between the starts of sub-motions (s)")
+        .field("min_remaining", &S::min_remaining, "shortest sub-motion kept (s)")
+        .field("history", &S::history, "configurations before a demonstration's start")
+        .field("min_palm_path", &S::min_palm_path, "palm path of a recording with motion (m)");
+    return t;
+  }();
+  return table;
+}
+
 void DemonstrationOptions::validate() const {
   check_argument(num_waypoints >= 2, "DemonstrationOptions::num_waypoints = ", num_waypoints,
                  ": must be ≥ 2");

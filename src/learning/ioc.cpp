@@ -157,6 +157,24 @@ std::string owlqn_message(int code) {
 
 }  // namespace
 
+const OptionTable<IocOptions>& IocOptions::fields() {
+  static const OptionTable<IocOptions> table = [] {
+    using S = IocOptions;
+    OptionTable<S> t;
+    t.field("objective", &S::objective, "IOC loss: " + enum_choices<Objective>())
+        .field("regularizer", &S::regularizer, "L1 regulariser theta")
+        .field("nonnegative", &S::nonnegative, "weights >= 0")
+        .field("upper_bound", &S::upper_bound, "upper bound of each weight")
+        .field("initial_weight", &S::initial_weight, "start value of every learned weight")
+        .field("max_iterations", &S::max_iterations, "solver iteration cap")
+        .field("tolerance", &S::tolerance, "relative convergence tolerance")
+        .field("fixed_weights", &S::fixed_weights,
+               "features not learned, with their raw weight (name=value,...)");
+    return t;
+  }();
+  return table;
+}
+
 void IocOptions::validate() const {
   check_argument(std::isfinite(regularizer) && regularizer >= 0,
                  "IocOptions::regularizer = ", regularizer, ": must be finite and ≥ 0");

@@ -62,9 +62,39 @@ double parse_regularizer(const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  check_input(used == text.size() && used > 0 && std::isfinite(value) && value >= 0,
-              "regularizer: '", text, "' (expected 'auto' or a number >= 0, e.g. 0.01)");
+  check_option(used == text.size() && used > 0 && std::isfinite(value) && value >= 0,
+               "regularizer: '", bounded_text(text),
+               "' (expected 'auto' or a number >= 0, e.g. 0.01)");
   return value;
+}
+
+LearnOptions LearnOptions::original_2016() {
+  LearnOptions o;
+  o.sampler = SamplerOptions::original_2016();
+  return o;
+}
+
+const OptionTable<LearnOptions>& LearnOptions::fields() {
+  static const OptionTable<LearnOptions> table = [] {
+    using S = LearnOptions;
+    OptionTable<S> t;
+    t.nested("demos", &S::demos)
+        .nested("sampler", &S::sampler, {"threads"})
+        .nested("ioc", &S::ioc, {"regularizer"})
+        .field("regularizer", &S::regularizer,
+               "L1 regulariser: 'auto' (cross-validation) or a number >= 0")
+        .nested("cross_validation", &S::cross_validation, {"ioc", "threads"})
+        .field("threads", &S::threads, "threads of sampling and cross-validation (0 = all cores)")
+        .flag("demos.cut", {"--cut", OptionFlag::Style::sets_true})
+        .flag("sampler.samples", {"--samples"})
+        .flag("sampler.sigma", {"--sampler-sigma"})
+        .flag("sampler.seed", {"--seed"})
+        .flag("ioc.objective", {"--objective"})
+        .flag("regularizer", {"--regularizer"})
+        .flag("threads", {"--threads"});
+    return t;
+  }();
+  return table;
 }
 
 void LearnOptions::validate() const {
@@ -99,8 +129,8 @@ std::string LearnResult::brief_report() const {
                 static_cast<long long>(samples.rejected_collision + samples.rejected_projection),
                 static_cast<long long>(samples.rejected_collision),
                 static_cast<long long>(samples.rejected_projection), regularizer,
-                regularizer_auto ? "cross-validated" : "given", to_string(objective), ioc.objective,
-                to_string(ioc.status), seconds.total);
+                regularizer_auto ? "cross-validated" : "given", to_string(objective).c_str(),
+                ioc.objective, to_string(ioc.status), seconds.total);
   std::string report = buffer;
   if (!message.empty()) report += "; " + message;
   return report;
@@ -316,6 +346,8 @@ LearnResult learn_from_loaded_pairs(const std::vector<LoadedPair>& pairs,
     l["solver"] = result.ioc.solver;
     info["learning"] = l.dump();
   }
+  static const LearnOptions defaults;
+  info["options"] = options_json(LearnOptions::fields().lines(options, defaults));
   info["timings"] = timings_json(result.seconds);
   return result;
 }

@@ -7,23 +7,6 @@
 
 namespace reachcast {
 
-const char* to_string(Objective objective) {
-  switch (objective) {
-    case Objective::paper:
-      return "paper";
-    case Objective::original:
-      return "original";
-  }
-  return "unknown";
-}
-
-Objective parse_objective(const std::string& text, const std::string& field) {
-  if (text == "paper") return Objective::paper;
-  if (text == "original") return Objective::original;
-  throw InputError(
-      detail::concat(field, ": found \"", text, "\" (expected one of: paper, original)"));
-}
-
 void FeatureData::add(const Eigen::Ref<const Vector>& demonstration,
                       const Eigen::Ref<const Matrix>& samples,
                       int group) {

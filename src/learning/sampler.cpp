@@ -135,24 +135,55 @@ const char* to_string(SamplerResult::Status status) {
   return "unknown";
 }
 
+SamplerOptions SamplerOptions::original_2016() {
+  SamplerOptions o;
+  o.limits_in_sampling_metric = false;
+  return o;
+}
+
+const OptionTable<SamplerOptions>& SamplerOptions::fields() {
+  static const OptionTable<SamplerOptions> table = [] {
+    using S = SamplerOptions;
+    OptionTable<S> t;
+    t.field("samples", &S::samples, "samples per demonstration")
+        .field("sigma", &S::sigma, "sampling noise: x range/3 per DoF")
+        .field("limits_in_sampling_metric", &S::limits_in_sampling_metric,
+               "joint-limit projection in the sampling metric (false: fixed-end metric)")
+        .field("order", &S::order,
+               "metric of noise and projections: " + enum_choices<SmoothnessOrder>())
+        .field("free_offset", &S::free_offset, "free variables after the end (-1 = N)")
+        .field("max_attempts", &S::max_attempts, "attempts per sample slot")
+        .field("project_goal_set", &S::project_goal_set, "project samples onto the goal set")
+        .field("moving", &S::moving, "DoFs that get noise and that the goal-set projection moves")
+        .nested("goal_set", &S::goal_set, {"movable"})
+        .field("seed", &S::seed, "seed of the sampler")
+        .field("threads", &S::threads, "threads (0 = all cores)")
+        .field("strict_collision", &S::strict_collision, "reject every colliding sample")
+        .field("penetration_tolerance", &S::penetration_tolerance,
+               "deeper penetration than the demonstration's that rejects a sample (m)")
+        .field("keep_trajectories", &S::keep_trajectories, "keep the accepted trajectories");
+    return t;
+  }();
+  return table;
+}
+
 void SamplerOptions::validate() const {
-  check_argument(samples >= 1, "SamplerOptions::samples = ", samples, ": must be ≥ 1");
-  check_argument(std::isfinite(sigma) && sigma > 0, "SamplerOptions::sigma = ", sigma,
-                 ": must be a positive number");
-  check_argument(free_offset >= -1, "SamplerOptions::free_offset = ", free_offset,
-                 ": must be ≥ 0, or −1 for N");
-  check_argument(std::isfinite(penetration_tolerance) && penetration_tolerance >= 0,
-                 "SamplerOptions::penetration_tolerance = ", penetration_tolerance,
-                 ": must be a length ≥ 0 m");
-  check_argument(max_attempts >= 1, "SamplerOptions::max_attempts = ", max_attempts,
-                 ": must be ≥ 1");
-  check_argument(threads >= 0, "SamplerOptions::threads = ", threads, ": must be ≥ 0");
-  check_argument(std::any_of(moving.begin(), moving.end(), [](bool b) { return b; }),
-                 "SamplerOptions::moving: no DoF may move (expected at least one)");
+  check_option(samples >= 1, "SamplerOptions::samples = ", samples, ": must be ≥ 1");
+  check_option(std::isfinite(sigma) && sigma > 0, "SamplerOptions::sigma = ", sigma,
+               ": must be a positive number");
+  check_option(free_offset >= -1, "SamplerOptions::free_offset = ", free_offset,
+               ": must be ≥ 0, or −1 for N");
+  check_option(std::isfinite(penetration_tolerance) && penetration_tolerance >= 0,
+               "SamplerOptions::penetration_tolerance = ", penetration_tolerance,
+               ": must be a length ≥ 0 m");
+  check_option(max_attempts >= 1, "SamplerOptions::max_attempts = ", max_attempts, ": must be ≥ 1");
+  check_option(threads >= 0, "SamplerOptions::threads = ", threads, ": must be ≥ 0");
+  check_option(std::any_of(moving.begin(), moving.end(), [](bool b) { return b; }),
+               "SamplerOptions::moving: no DoF may move (expected at least one)");
   goal_set.validate();
-  check_argument(goal_set.tolerance <= kMaxGoalTolerance,
-                 "SamplerOptions::goal_set.tolerance = ", goal_set.tolerance, " m: must be ≤ ",
-                 kMaxGoalTolerance, " m (samples must end on the goal)");
+  check_option(goal_set.tolerance <= kMaxGoalTolerance,
+               "SamplerOptions::goal_set.tolerance = ", goal_set.tolerance, " m: must be ≤ ",
+               kMaxGoalTolerance, " m (samples must end on the goal)");
 }
 
 SamplingCounts& SamplingCounts::operator+=(const SamplingCounts& other) {

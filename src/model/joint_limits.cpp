@@ -1,6 +1,8 @@
 #include "reachcast/model/joint_limits.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <numbers>
@@ -139,6 +141,22 @@ JointLimits JointLimits::from_json(const std::string& text, const std::string& p
                 " (expected lower <= upper)");
   }
   return limits;
+}
+
+JointLimits limits_including(const JointLimits& limits, const Configuration& q, double margin) {
+  JointLimits out = limits;
+  for (int d = 0; d < kNumDof; ++d) {
+    if (!out.bounded[d]) continue;
+    out.lower[d] = std::min(out.lower[d], q[d] - margin);
+    out.upper[d] = std::max(out.upper[d], q[d] + margin);
+  }
+  return out;
+}
+
+std::string default_limits_path() {
+  return (std::filesystem::path(HumanModel::default_urdf_path()).parent_path() /
+          "tro2016_limits.json")
+      .string();
 }
 
 }  // namespace reachcast

@@ -68,6 +68,12 @@ void forward_kinematics(const HumanModel& model, const Configuration& q, Kinemat
   pts[int(Point::palm)] = p + r * model.palm_offset();
 }
 
+Vector3 palm_point(const HumanModel& model, const Configuration& q) {
+  KinematicsData fk;
+  forward_kinematics(model, q, &fk);
+  return fk.point(Point::palm);
+}
+
 void palm_jacobian(const HumanModel& model,
                    const KinematicsData& data,
                    Eigen::Matrix<double, 3, kNumDof>* jacobian) {

@@ -6,6 +6,7 @@ namespace reachcast {
 
 CostWorkspace::~CostWorkspace() = default;
 TrajectoryCost::~TrajectoryCost() = default;
+CostFactory::~CostFactory() = default;
 
 bool TrajectoryCost::in_collision(const Configuration&, CostWorkspace*) const { return false; }
 

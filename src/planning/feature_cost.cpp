@@ -73,4 +73,30 @@ bool FeatureCost::in_collision(const Configuration& q, CostWorkspace* workspace)
   return ws->features.in_collision;
 }
 
+FeatureCostFactory::FeatureCostFactory(std::shared_ptr<const FeatureSet> features,
+                                       Vector weights,
+                                       FeatureCostOptions options)
+    : features_(std::move(features)), weights_(std::move(weights)), options_(options) {
+  check_argument(features_ != nullptr, "FeatureCostFactory: no feature set");
+  check_argument(weights_.size() == features_->size(), "FeatureCostFactory: ", weights_.size(),
+                 " weights for ", features_->size(), " features");
+}
+
+FeatureContext FeatureCostFactory::feature_context(const PlanContext& plan) const {
+  FeatureContext context;
+  context.model = plan.model;
+  context.scene = plan.scene;
+  context.goal_obstacle = plan.goal_obstacle;
+  context.history = plan.history;
+  if (plan.partner) {
+    context.has_partner = true;
+    context.partner = sample_motion_at(*plan.partner, plan.time);
+  }
+  return context;
+}
+
+std::unique_ptr<TrajectoryCost> FeatureCostFactory::make(const PlanContext& plan) const {
+  return std::make_unique<FeatureCost>(*features_, feature_context(plan), weights_, options_);
+}
+
 }  // namespace reachcast

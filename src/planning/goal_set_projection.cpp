@@ -34,6 +34,23 @@ std::string to_string(GoalSetStatus status) {
   return "unknown";
 }
 
+const OptionTable<GoalSetOptions>& GoalSetOptions::fields() {
+  static const OptionTable<GoalSetOptions> table = [] {
+    using S = GoalSetOptions;
+    OptionTable<S> t;
+    t.field("tolerance", &S::tolerance, "palm distance at which the projection stops (m)")
+        .field("step_size", &S::step_size, "step size of the projection (1 = Gauss-Newton)")
+        .field("backtracking", &S::backtracking, "halve steps that do not reduce the error")
+        .field("max_backtracks", &S::max_backtracks, "halvings per step")
+        .field("max_steps", &S::max_steps, "cap on projection steps")
+        .field("damping", &S::damping, "damping of the step's normal equations (m^2)")
+        .field("max_step", &S::max_step, "largest change of an entry per step (rad or m)")
+        .field("movable", &S::movable, "DoFs the projection moves");
+    return t;
+  }();
+  return table;
+}
+
 void GoalSetOptions::validate() const {
   check_argument(std::isfinite(tolerance) && tolerance > 0,
                  "GoalSetOptions::tolerance = ", tolerance, ". Violated constraint: tolerance > 0");

@@ -30,6 +30,20 @@ std::string to_string(IkStatus status) {
   return "unknown";
 }
 
+const OptionTable<IkOptions>& IkOptions::fields() {
+  static const OptionTable<IkOptions> table = [] {
+    using S = IkOptions;
+    OptionTable<S> t;
+    t.field("damping", &S::damping, "damping of the pseudo-inverse (m^2)")
+        .field("max_step", &S::max_step, "largest change of a DoF per iteration (rad or m)")
+        .field("max_iterations", &S::max_iterations, "iteration cap")
+        .field("tolerance", &S::tolerance, "palm distance at which IK stops (m)")
+        .field("movable", &S::movable, "DoFs IK moves");
+    return t;
+  }();
+  return table;
+}
+
 void IkOptions::validate() const {
   check_argument(std::isfinite(damping) && damping >= 0, "IkOptions::damping = ", damping,
                  ". Violated constraint: damping >= 0");

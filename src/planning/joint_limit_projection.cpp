@@ -267,6 +267,18 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
   return result;
 }
 
+const OptionTable<JointLimitProjectionOptions>& JointLimitProjectionOptions::fields() {
+  static const OptionTable<JointLimitProjectionOptions> table = [] {
+    using S = JointLimitProjectionOptions;
+    OptionTable<S> t;
+    t.field("margin", &S::margin, "distance kept inside the limits (rad or m)")
+        .field("max_iterations", &S::max_iterations,
+               "cap on band factorisations per DoF (0 = 10 n + 20)");
+    return t;
+  }();
+  return table;
+}
+
 void JointLimitProjectionOptions::validate() const {
   check_argument(std::isfinite(margin) && margin >= 0,
                  "JointLimitProjectionOptions::margin = ", margin,

@@ -7,26 +7,6 @@
 
 namespace reachcast {
 
-std::string to_string(SmoothnessOrder order) {
-  return order == SmoothnessOrder::acceleration ? "acceleration" : "jerk";
-}
-
-std::string to_string(EndCondition end) {
-  switch (end) {
-    case EndCondition::free:
-      return "free";
-    case EndCondition::fixed:
-      return "fixed";
-    case EndCondition::free_at_rest:
-      return "free-at-rest";
-  }
-  return "unknown";
-}
-
-std::string to_string(HeldEnd held) {
-  return held == HeldEnd::at_rest ? "at-rest" : "free-velocity";
-}
-
 Vector finite_difference_stencil(SmoothnessOrder order) {
   Vector s;
   if (order == SmoothnessOrder::acceleration) {

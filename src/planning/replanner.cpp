@@ -10,6 +10,21 @@
 
 namespace reachcast {
 
+const OptionTable<ReplanOptions>& ReplanOptions::fields() {
+  static const OptionTable<ReplanOptions> table = [] {
+    using S = ReplanOptions;
+    OptionTable<S> t;
+    t.field("replan", &S::replan, "re-plan every step against the partner's motion")
+        .field("step", &S::step, "time executed between re-plans (s)")
+        .field("history", &S::history, "executed configurations handed to each re-plan")
+        .field("output_dt", &S::output_dt, "time step of the executed motion (s)")
+        .field("replan_iterations", &S::replan_iterations,
+               "iterations of the re-plans after the first (0 = the plan's cap)");
+    return t;
+  }();
+  return table;
+}
+
 void ReplanOptions::validate() const {
   check_argument(std::isfinite(step) && step > 0, "ReplanOptions::step = ", step,
                  ". Violated constraint: step > 0");
@@ -47,25 +62,6 @@ std::string ReplanResult::brief_report() const {
                 to_string(status).c_str(), plans, goal_error * 1e3, elapsed_seconds * 1e3,
                 worst * 1e3, static_cast<unsigned long long>(seed));
   return message.empty() ? text : std::string(text) + ": " + message;
-}
-
-Configuration sample_trajectory(const Trajectory& trajectory, double t) {
-  const Index n = trajectory.num_waypoints();
-  if (n == 1 || t <= 0) return trajectory.positions.col(0);
-  const double s = t / trajectory.dt;
-  const Index i = std::min<Index>(Index(s), n - 2);
-  const double a = std::clamp(s - double(i), 0.0, 1.0);
-  return (1 - a) * trajectory.positions.col(i) + a * trajectory.positions.col(i + 1);
-}
-
-Configuration sample_motion_at(const Motion& motion, double t) {
-  const Index n = motion.num_frames();
-  if (n == 1 || t <= motion.times[0]) return motion.positions.col(0);
-  if (t >= motion.times[n - 1]) return motion.positions.col(n - 1);
-  const auto* begin = motion.times.data();
-  const Index i = Index(std::upper_bound(begin, begin + n, t) - begin) - 1;
-  const double a = (t - motion.times[i]) / (motion.times[i + 1] - motion.times[i]);
-  return (1 - a) * motion.positions.col(i) + a * motion.positions.col(i + 1);
 }
 
 namespace {
@@ -118,43 +114,44 @@ Trajectory remainder(const Trajectory& plan, double t, int n) {
 }  // namespace
 
 ReplanResult predict_motion(const GoalSetStomp& stomp,
-                            const ReplanProblem& problem,
-                            const ReplanCost& cost,
+                            const PredictionRequest& request,
+                            const CostFactory& costs,
                             const ReplanOptions& options) {
   options.validate();
   const auto started = std::chrono::steady_clock::now();
-  check_input(std::isfinite(problem.duration) && problem.duration > 0,
-              "ReplanProblem::duration = ", problem.duration, " s, expected a positive duration");
-  check_argument(cost.features != nullptr && cost.context.model != nullptr,
-                 "ReplanCost needs a feature set and a context with a model");
+  check_input(std::isfinite(request.duration) && request.duration > 0,
+              "prediction request: duration = ", request.duration,
+              " s, expected a positive duration");
   const int n = stomp.options().num_waypoints;
-  const double duration = problem.duration;
+  const double duration = request.duration;
 
   ReplanResult result;
-  result.seed = problem.seed;
+  result.seed = request.seed;
   Executed executed;
   bool failed = false;
   double t = 0;
-  Configuration current = problem.start;
+  Configuration current = request.start;
   for (int k = 0;; ++k) {
-    // Plan the rest of the motion from time t, the partner where the recording has it at t.
+    // Plan the rest of the motion from time t, with the partner and history of that moment.
     const double remaining = duration - t;
-    FeatureContext context = cost.context;
-    if (problem.partner) {
-      context.has_partner = true;
-      context.partner = sample_motion_at(*problem.partner, t);
-    }
-    context.history = history_before(executed, problem.start, problem.history, t,
-                                     remaining / double(n - 1), options.history);
-    const FeatureCost plan_cost(*cost.features, context, cost.weights, cost.options);
+    PlanContext plan;
+    plan.model = &stomp.model();
+    plan.scene = request.scene;
+    plan.goal_obstacle = request.goal_obstacle;
+    plan.partner = request.partner;
+    plan.time = t;
+    plan.duration = remaining;
+    plan.history = history_before(executed, request.start, request.history, t,
+                                  remaining / double(n - 1), options.history);
+    const std::unique_ptr<TrajectoryCost> plan_cost = costs.make(plan);
 
     StompProblem sp;
     sp.start = current;
-    sp.goal = problem.goal;
+    sp.goal = request.goal;
     sp.duration = remaining;
-    sp.limits = problem.limits;
-    sp.history = context.history;
-    sp.seed = RandomStream(problem.seed, std::uint64_t(k)).next_u64();
+    sp.limits = &request.limits;
+    sp.history = plan.history;
+    sp.seed = RandomStream(request.seed, std::uint64_t(k)).next_u64();
     Trajectory warm;
     if (k > 0) {
       warm = remainder(executed.plans.back(), t - executed.starts.back(), n);
@@ -162,7 +159,7 @@ ReplanResult predict_motion(const GoalSetStomp& stomp,
       sp.initial = &warm;
       if (options.replan_iterations > 0) sp.max_iterations = options.replan_iterations;
     }
-    StompResult planned = stomp.plan(sp, plan_cost);
+    StompResult planned = stomp.plan(sp, *plan_cost);
     result.plans++;
     result.plan_status.push_back(planned.status);
     result.plan_seconds.push_back(planned.elapsed_seconds);
@@ -196,8 +193,8 @@ ReplanResult predict_motion(const GoalSetStomp& stomp,
   const Configuration final_q = result.executed.positions.col(steps);
 
   KinematicsData fk;
-  forward_kinematics(*cost.context.model, final_q, &fk);
-  result.goal_error = (fk.point(Point::palm) - problem.goal).norm();
+  forward_kinematics(stomp.model(), final_q, &fk);
+  result.goal_error = (fk.point(Point::palm) - request.goal).norm();
   if (failed) {
     result.status = ReplanStatus::plan_failed;
   } else if (result.goal_error > stomp.options().goal_tolerance) {

@@ -15,13 +15,10 @@ namespace {
 
 TrajectoryMetric make_metric(const StompOptions& o) {
   o.validate();
-  if (o.goal_set && o.end_at_rest) {
-    return TrajectoryMetric(o.num_waypoints, SmoothnessOrder::acceleration,
-                            EndCondition::free_at_rest, 0, o.held_end);
+  if (o.end == EndCondition::free) {
+    return TrajectoryMetric::stomp(o.num_waypoints, o.free_end_ratio, o.held_end);
   }
-  if (o.goal_set) return TrajectoryMetric::stomp(o.num_waypoints, o.free_end_ratio, o.held_end);
-  return TrajectoryMetric(o.num_waypoints, SmoothnessOrder::acceleration, EndCondition::fixed, 0,
-                          o.held_end);
+  return TrajectoryMetric(o.num_waypoints, SmoothnessOrder::acceleration, o.end, 0, o.held_end);
 }
 
 // One rollout (or the current trajectory) with its per-waypoint costs.
@@ -64,21 +61,56 @@ std::string to_string(StompStatus status) {
   return "unknown";
 }
 
-std::string to_string(SeedTiming timing) {
-  return timing == SeedTiming::uniform ? "uniform" : "minimum-jerk";
+StompOptions StompOptions::original_2016() {
+  StompOptions o;
+  o.seed_timing = SeedTiming::uniform;
+  o.limits_in_sampling_metric = false;
+  return o;
 }
 
-SeedTiming parse_seed_timing(const std::string& text) {
-  if (text == "uniform") return SeedTiming::uniform;
-  check_input(text == "minimum-jerk", "seed timing '", text,
-              "' is not known, expected minimum-jerk or uniform");
-  return SeedTiming::minimum_jerk;
+const OptionTable<StompOptions>& StompOptions::fields() {
+  static const OptionTable<StompOptions> table = [] {
+    using S = StompOptions;
+    OptionTable<S> t;
+    t.field("num_waypoints", &S::num_waypoints, "waypoints N of a plan")
+        .field("max_iterations", &S::max_iterations, "iteration cap of a plan")
+        .field("num_rollouts", &S::num_rollouts, "rollouts per iteration, reused ones included")
+        .field("num_reused_rollouts", &S::num_reused_rollouts,
+               "best rollouts carried into the next iteration")
+        .field("sensitivity", &S::sensitivity, "h of the per-time-step rollout weighting")
+        .field("noise_stddev", &S::noise_stddev, "exploration noise: x range/6 per DoF")
+        .field("free_end_ratio", &S::free_end_ratio,
+               "free variables after a free end: N / free_end_ratio")
+        .field("end", &S::end, "the last waypoint: " + enum_choices<EndCondition>())
+        .field("held_end", &S::held_end,
+               "how the metric meets a held end: " + enum_choices<HeldEnd>())
+        .field("limits_in_sampling_metric", &S::limits_in_sampling_metric,
+               "joint-limit projection in the sampling metric (false: fixed-end metric)")
+        .field("use_cost_to_go", &S::use_cost_to_go, "weight rollouts by cost-to-go")
+        .field("convergence_window", &S::convergence_window,
+               "iterations over which convergence is judged")
+        .field("convergence_tolerance", &S::convergence_tolerance,
+               "relative improvement below which a plan has converged (0: never)")
+        .field("goal_tolerance", &S::goal_tolerance, "palm error of a usable plan (m)")
+        .field("planned", &S::planned, "DoFs that get noise")
+        .field("check_start_collision", &S::check_start_collision,
+               "refuse a start the cost reports colliding")
+        .nested("goal_set", &S::goal_set_options)
+        .nested("limits", &S::limit_options)
+        .nested("ik", &S::ik)
+        .field("ik_pelvis_fallback", &S::ik_pelvis_fallback,
+               "retry the seed's IK with the pelvis translations free")
+        .field("seed_timing", &S::seed_timing,
+               "timing of the seed's line: " + enum_choices<SeedTiming>())
+        .field("num_threads", &S::num_threads, "threads of one plan (0 = all cores)");
+    return t;
+  }();
+  return table;
 }
 
 void StompOptions::validate() const {
   auto check = [](bool ok, const char* field, double value, const char* constraint) {
-    check_argument(ok, "StompOptions::", field, " = ", value,
-                   ". Violated constraint: ", constraint);
+    check_option(ok, "stomp.", field, " = ", value, ": expected ", constraint);
   };
   check(num_waypoints >= 3, "num_waypoints", num_waypoints, "num_waypoints >= 3");
   check(max_iterations >= 0, "max_iterations", max_iterations, "max_iterations >= 0");
@@ -96,7 +128,8 @@ void StompOptions::validate() const {
         convergence_tolerance, "convergence_tolerance >= 0");
   check(std::isfinite(goal_tolerance) && goal_tolerance > 0, "goal_tolerance", goal_tolerance,
         "goal_tolerance > 0");
-  check(num_threads >= 0, "num_threads", num_threads, "num_threads >= 0");
+  check(num_threads >= 0 && num_threads <= 1024, "num_threads", num_threads,
+        "0 (all cores) to 1024");
   goal_set_options.validate();
   limit_options.validate();
   ik.validate();
@@ -121,7 +154,9 @@ GoalSetStomp::GoalSetStomp(const HumanModel& model, StompOptions options)
       limit_projection_(
           options_.limits_in_sampling_metric ? metric_.precision() : metric_.fixed_end_precision(),
           options_.limit_options) {
-  if (options_.goal_set) goal_projection_.emplace(model, metric_, options_.goal_set_options);
+  if (options_.end != EndCondition::fixed) {
+    goal_projection_.emplace(model, metric_, options_.goal_set_options);
+  }
 }
 
 StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost& cost) const {
@@ -142,11 +177,11 @@ StompResult GoalSetStomp::plan(const StompProblem& problem, const TrajectoryCost
                 " finite values (resample the warm start to StompOptions::num_waypoints)");
   }
   const JointLimits& limits = *problem.limits;
-  const bool goal_set = options_.goal_set;
+  const bool goal_set = options_.end != EndCondition::fixed;
   if (goal_set || !problem.initial) check_goal_reachable(*model_, problem.start, problem.goal);
 
   StompResult result;
-  const std::uint64_t seed = problem.seed.value_or(options_.seed);
+  const std::uint64_t seed = problem.seed;
   const int max_iterations = problem.max_iterations.value_or(options_.max_iterations);
   result.seed = seed;
   const double dt = problem.duration / double(n - 1);

@@ -8,6 +8,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "reachcast/io/recording.hpp"
 #include "reachcast/model/kinematics.hpp"
@@ -208,6 +209,19 @@ TEST(Cli, PredictEndsAtGoalWithinLimitsAboveTableAndThreadIndependent) {
   }
 }
 
+TEST(Cli, OptionsListsEveryKeyAndTheProfile) {
+  const CliRun text = run("options experiment");
+  EXPECT_EQ(text.code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("stomp.seed_timing = minimum-jerk"));
+  EXPECT_THAT(text.out, HasSubstr("learn.sampler.samples = 300"));
+  const CliRun original = run("options experiment --profile original-2016 --json");
+  EXPECT_EQ(original.code, 0) << original.err;
+  const auto j = nlohmann::json::parse(original.out);
+  EXPECT_EQ(j["stomp"]["seed_timing"], "uniform");
+  EXPECT_EQ(j["learn"]["sampler"]["limits_in_sampling_metric"], false);
+  expect_one_line_error(run("options bogus"), "bogus");
+}
+
 TEST(Cli, PredictRefusesBadInputAndNeedsACost) {
   const auto active = testing::tro_training() / "human_one" / "[0593-0731]_human1_.csv";
   expect_one_line_error(run("predict --recording " + quote(active) + " -o /tmp/x.csv"), "--preset");
@@ -218,13 +232,25 @@ TEST(Cli, PredictRefusesBadInputAndNeedsACost) {
       run("predict --recording " + quote(active) + " --weights " + quote(nan) + " -o /tmp/x.csv"),
       "w.json");
   expect_one_line_error(run("predict --recording " + quote(active) +
-                            " --preset aggressive --seed-timing fast -o /tmp/x.csv"),
+                            " --preset aggressive --set stomp.seed_timing=fast -o /tmp/x.csv"),
                         "fast");
+  expect_one_line_error(run("predict --recording " + quote(active) +
+                            " --preset aggressive --set stomp.bogus=1 -o /tmp/x.csv"),
+                        "stomp.bogus");
+  expect_one_line_error(run("predict --recording " + quote(active) +
+                            " --preset aggressive --profile newest -o /tmp/x.csv"),
+                        "original-2016");
+  expect_one_line_error(
+      run("predict --recording " + quote(active) + " --preset aggressive --seed -1 -o /tmp/x.csv"),
+      "seed");
+  expect_one_line_error(run("predict --recording " + quote(active) +
+                            " --preset aggressive --threads 5000 -o /tmp/x.csv"),
+                        "num_threads");
   const auto root = testing::tro_training();
   expect_one_line_error(
       run("learn --recordings " + quote(root / "human_one") + " --partners " +
           quote(root / "human_two") + " --scene x --sampler-sigma -1 -o /tmp/x.json"),
-      "--sampler-sigma");
+      "sigma");
   expect_one_line_error(run("experiment generalization --train " + quote(root) + " --test " +
                             quote(root) + " --weights-noreplan /nonexistent/w.json -o /tmp/x"),
                         "/nonexistent/w.json");

@@ -129,10 +129,9 @@ TEST(GmmGmrBlend, SmoothRampFromZeroToOne) {
   for (double t = 0.0; t < 1.0; t += 0.01) EXPECT_LE(gmm_gmr_blend(t), gmm_gmr_blend(t + 0.01));
 }
 
-TEST(GmmGmrPredictor, SeparableClassesFromTenPercent) {
+TEST(GmmGmrModel, SeparableClassesFromTenPercent) {
   const SyntheticSet train = synthetic_set(20, 101);
-  const GmmGmrPredictor p =
-      GmmGmrPredictor::fit(train.actives, nullptr, train.labels, small_options());
+  const GmmGmrModel p = GmmGmrModel::fit(train.actives, nullptr, train.labels, small_options());
   ASSERT_TRUE(p.usable()) << p.message();
   EXPECT_EQ(p.labels(), (std::vector<int>{10, 20, 30}));
   EXPECT_EQ(p.prefix_points(0.1), 10);
@@ -146,10 +145,10 @@ TEST(GmmGmrPredictor, SeparableClassesFromTenPercent) {
   }
 }
 
-TEST(GmmGmrPredictor, JointVariantUsesThePartner) {
+TEST(GmmGmrModel, JointVariantUsesThePartner) {
   const SyntheticSet train = synthetic_set(20, 303);
-  const GmmGmrPredictor p =
-      GmmGmrPredictor::fit(train.actives, &train.partners, train.labels, small_options());
+  const GmmGmrModel p =
+      GmmGmrModel::fit(train.actives, &train.partners, train.labels, small_options());
   ASSERT_TRUE(p.usable()) << p.message();
   EXPECT_TRUE(p.joint());
   const SyntheticSet test = synthetic_set(3, 404);
@@ -163,10 +162,9 @@ TEST(GmmGmrPredictor, JointVariantUsesThePartner) {
   EXPECT_GT(matched.maxCoeff(), mixed.maxCoeff());
 }
 
-TEST(GmmGmrPredictor, PredictionStartsAtTheObservedStartAndEndsAtTheClassMean) {
+TEST(GmmGmrModel, PredictionStartsAtTheObservedStartAndEndsAtTheClassMean) {
   const SyntheticSet train = synthetic_set(20, 505);
-  const GmmGmrPredictor p =
-      GmmGmrPredictor::fit(train.actives, nullptr, train.labels, small_options());
+  const GmmGmrModel p = GmmGmrModel::fit(train.actives, nullptr, train.labels, small_options());
   ASSERT_TRUE(p.usable()) << p.message();
   RandomStream rng(606);
   const Recording observed = synthetic_motion(1, &rng);
@@ -194,13 +192,11 @@ TEST(GmmGmrPredictor, PredictionStartsAtTheObservedStartAndEndsAtTheClassMean) {
     EXPECT_NEAR(traj.positions(dof, n - 1), observed.positions(dof, last), 0.1);
 }
 
-TEST(GmmGmrPredictor, RejectsInvalidInput) {
+TEST(GmmGmrModel, RejectsInvalidInput) {
   const SyntheticSet train = synthetic_set(2, 707);
   std::vector<int> short_labels(train.labels.begin(), train.labels.end() - 1);
-  EXPECT_THROW(GmmGmrPredictor::fit(train.actives, nullptr, short_labels, small_options()),
-               InputError);
-  const GmmGmrPredictor p =
-      GmmGmrPredictor::fit(train.actives, nullptr, train.labels, small_options());
+  EXPECT_THROW(GmmGmrModel::fit(train.actives, nullptr, short_labels, small_options()), InputError);
+  const GmmGmrModel p = GmmGmrModel::fit(train.actives, nullptr, train.labels, small_options());
   EXPECT_THROW(p.classify(train.actives[0], nullptr, 0.0), InputError);
   EXPECT_THROW(p.classify(train.actives[0], nullptr, 1.5), InputError);
   GmmGmrOptions bad = small_options();
@@ -208,7 +204,7 @@ TEST(GmmGmrPredictor, RejectsInvalidInput) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
-TEST(GmmGmrPredictor, TroTrainingMotionsClassifyMostlyCorrectlyFromThirtyPercent) {
+TEST(GmmGmrModel, TroTrainingMotionsClassifyMostlyCorrectlyFromThirtyPercent) {
   const auto dir = testing::tro_training();
   if (!std::filesystem::exists(dir / "human_one")) GTEST_SKIP() << "no data at " << dir;
   const HumanModel model = HumanModel::load_default();
@@ -225,7 +221,7 @@ TEST(GmmGmrPredictor, TroTrainingMotionsClassifyMostlyCorrectlyFromThirtyPercent
   o.classification_components = 20;
   o.regression_components = 5;
   o.em.max_iterations = 50;
-  const GmmGmrPredictor p = GmmGmrPredictor::fit(actives, nullptr, labels, o);
+  const GmmGmrModel p = GmmGmrModel::fit(actives, nullptr, labels, o);
   ASSERT_TRUE(p.usable()) << p.message();
   EXPECT_GE(p.labels().size(), 2u);
   int correct = 0;

@@ -59,8 +59,8 @@ TEST(MinJerkTiming, IsTheQuinticFromZeroToOneWithFlatEnds) {
 TEST_F(MinJerkTest, FollowsTheStraightPalmPathWithABellShapedSpeed) {
   for (const testing::Reach& reach : reaches()) {
     const PredictionRequest request = request_for(reach);
-    const BaselineResult r = predict_min_jerk(model_, request);
-    ASSERT_EQ(r.status, BaselineStatus::ok) << r.brief_report();
+    const Prediction r = predict_min_jerk(model_, request);
+    ASSERT_EQ(r.status, "ok") << r.brief_report();
     const Trajectory& t = r.trajectory;
     ASSERT_EQ(t.num_waypoints(), 100);
     EXPECT_NEAR(t.dt, reach.duration / 99.0, 1e-15);
@@ -97,7 +97,7 @@ TEST_F(MinJerkTest, FollowsTheStraightPalmPathWithABellShapedSpeed) {
 TEST_F(MinJerkTest, StartsExactlyAtTheStartHoldsWristAndStaysWithinLimits) {
   const DofMask movable = min_jerk_dofs();
   for (const testing::Reach& reach : reaches()) {
-    const BaselineResult r = predict_min_jerk(model_, request_for(reach));
+    const Prediction r = predict_min_jerk(model_, request_for(reach));
     const Matrix& xi = r.trajectory.positions;
     EXPECT_EQ(Configuration(xi.col(0)), reach.start);
     for (int d = 0; d < kNumDof; ++d) {
@@ -119,7 +119,7 @@ TEST_F(MinJerkTest, LimitsThatBindAreRespected) {
     request.limits.upper[d] = reach.start[d] + 0.05;
     request.limits.bounded[d] = true;
   }
-  const BaselineResult r = predict_min_jerk(model_, request);
+  const Prediction r = predict_min_jerk(model_, request);
   for (int i = 0; i < r.trajectory.num_waypoints(); ++i) {
     EXPECT_TRUE(request.limits.contains(r.trajectory.positions.col(i), 1e-12)) << i;
   }
@@ -157,8 +157,8 @@ TEST_F(MinJerkTest, UnreachableGoalIsAnInputErrorOrAStatus) {
   MinJerkOptions options;
   options.movable.fill(false);
   options.movable[dof::kElbowX] = true;
-  const BaselineResult r = predict_min_jerk(model_, request, options);
-  EXPECT_EQ(r.status, BaselineStatus::goal_not_reached) << r.brief_report();
+  const Prediction r = predict_min_jerk(model_, request, options);
+  EXPECT_EQ(r.status, "goal_not_reached") << r.brief_report();
   EXPECT_GT(r.goal_error, options.goal_tolerance);
   EXPECT_NEAR(r.goal_error, (palm(model_, r.trajectory.positions.col(99)) - reach.goal).norm(),
               1e-12);
@@ -169,8 +169,8 @@ TEST_F(MinJerkTest, GoalBeyondThePelvisHeldArmIsAStatusAndPelvisTranslationReach
   // the pelvis travel people make (DESIGN.md: 5 of the 73 goals).
   const testing::Reach reach = load_reach(model_, testing::human_one_files().at(0));
   const PredictionRequest request = request_for(reach);
-  const BaselineResult held = predict_min_jerk(model_, request);
-  EXPECT_EQ(held.status, BaselineStatus::goal_not_reached) << held.brief_report();
+  const Prediction held = predict_min_jerk(model_, request);
+  EXPECT_EQ(held.status, "goal_not_reached") << held.brief_report();
   EXPECT_NEAR(held.goal_error,
               (palm(model_, held.trajectory.positions.col(99)) - reach.goal).norm(), 1e-12);
   EXPECT_TRUE(limits_.contains(held.trajectory.positions.col(99), 1e-12));
@@ -178,8 +178,8 @@ TEST_F(MinJerkTest, GoalBeyondThePelvisHeldArmIsAStatusAndPelvisTranslationReach
   options.movable = min_jerk_dofs();
   for (int d : {dof::kPelvisTransX, dof::kPelvisTransY, dof::kPelvisTransZ})
     options.movable[d] = true;
-  const BaselineResult moved = predict_min_jerk(model_, request, options);
-  EXPECT_EQ(moved.status, BaselineStatus::ok) << moved.brief_report();
+  const Prediction moved = predict_min_jerk(model_, request, options);
+  EXPECT_EQ(moved.status, "ok") << moved.brief_report();
   EXPECT_LE(moved.goal_error, options.goal_tolerance);
 }
 

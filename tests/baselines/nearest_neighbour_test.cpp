@@ -49,8 +49,7 @@ class NearestNeighbourTest : public ::testing::Test {
     r.start = m.active.positions.col(0);
     r.goal = palm(*model_, m.active.positions.col(m.active.num_frames() - 1));
     r.duration = m.active.duration();
-    r.partner = m.partner.positions.col(0);
-    r.has_partner = true;
+    r.partner = std::make_shared<const Motion>(to_motion(m.partner));
     r.limits = training_limits(*model_);
     return r;
   }
@@ -69,7 +68,7 @@ TEST_F(NearestNeighbourTest, IdenticalMotionComesBackUnchanged) {
     EXPECT_EQ(match.name, m.name);
     EXPECT_EQ(match.start_distance, 0.0);
     EXPECT_EQ(match.goal_distance, 0.0);
-    const BaselineResult r = predictor.predict(request);
+    const Prediction r = predictor.predict(request);
     ASSERT_TRUE(r.usable()) << r.brief_report();
     const Trajectory expected = to_trajectory(m.active, request.num_waypoints);
     EXPECT_EQ(r.trajectory.positions, expected.positions) << m.name;  // no retargeting at all
@@ -84,7 +83,7 @@ TEST_F(NearestNeighbourTest, UniformTimeScalingKeepsTheWaypoints) {
   PredictionRequest request = request_for(m);
   request.duration *= 1.5;
   request.num_waypoints = 60;
-  const BaselineResult r = predictor.predict(request);
+  const Prediction r = predictor.predict(request);
   EXPECT_EQ(r.trajectory.positions, to_trajectory(m.active, 60).positions);
   EXPECT_NEAR(r.trajectory.duration(), request.duration, 1e-12);
 }
@@ -105,7 +104,7 @@ TEST_F(NearestNeighbourTest, LeaveOneOutExcludesTheNamedMotionAndRetargets) {
               .norm();
       EXPECT_LE(match.score, score + 1e-12);
     }
-    const BaselineResult r = predictor.predict(request, m.name);
+    const Prediction r = predictor.predict_excluding(request, m.name);
     ASSERT_TRUE(r.usable()) << m.name << ": " << r.brief_report();
     EXPECT_NE(r.message.find(match.name), std::string::npos);
     const Matrix& xi = r.trajectory.positions;
@@ -132,7 +131,7 @@ TEST_F(NearestNeighbourTest, CircularDofsAreBroughtIntoTheLiftOfTheStart) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   request.start[dof::kShoulderY1] += kTwoPi;
   request.start[dof::kElbowZ] -= 2.0 * kTwoPi;
-  const BaselineResult r = predictor.predict(request);
+  const Prediction r = predictor.predict(request);
   ASSERT_TRUE(r.usable()) << r.brief_report();
   Matrix expected = to_trajectory(m.active, request.num_waypoints).positions;
   expected.row(dof::kShoulderY1).array() += kTwoPi;
@@ -150,7 +149,7 @@ TEST_F(NearestNeighbourTest, StartOffsetFadesOnArmDofsAndStaysOnHeldDofs) {
   request.start[dof::kPelvisTransX] += 0.03;
   const Vector3 shift(0.03, 0.0, 0.0);
   request.goal += shift;  // the pelvis shift moves the recorded end palm by the same amount
-  const BaselineResult r = predictor.predict(request);
+  const Prediction r = predictor.predict(request);
   ASSERT_TRUE(r.usable()) << r.brief_report();
   const Matrix& xi = r.trajectory.positions;
   const Matrix original = to_trajectory(m.active, request.num_waypoints).positions;

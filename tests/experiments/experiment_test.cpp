@@ -108,9 +108,9 @@ ExperimentOptions small_options() {
   o.runs = 2;
   o.seed = 7;
   o.threads = 2;
-  o.samples = 4;
-  o.max_iterations = 8;
-  o.replan_iterations = 2;
+  o.learn.sampler.samples = 4;
+  o.stomp.max_iterations = 8;
+  o.replan.replan_iterations = 2;
   o.methods = {"ioc",        "aggressive",      "min-jerk", "nearest-neighbour",
                "gmm-gmr-10", "gmm-gmr-joint-30"};
   return o;
@@ -305,7 +305,7 @@ TEST(Experiment, OptionsAreValidated) {
   o.methods = {"ioc", "bogus"};
   EXPECT_THROW(o.validate(), InputError);
   o = ExperimentOptions{};
-  o.regularizer = "lots";
+  o.learn.regularizer = "lots";
   EXPECT_THROW(o.validate(), InputError);
 }
 

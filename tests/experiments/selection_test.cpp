@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include "reachcast/core/error.hpp"
-#include "reachcast/experiments/methods.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "support/data.hpp"
 
@@ -105,20 +104,6 @@ TEST(Interference, RecordedPairs) {
   const double d = partner_hand_distance(model, p.active, p.partner);
   EXPECT_GT(d, 0.0);
   EXPECT_LT(d, 2.0);
-}
-
-TEST(Methods, NamesAndErrors) {
-  EXPECT_EQ(parse_method("gmm-gmr-joint-10").kind, MethodKind::gmm_gmr_joint);
-  EXPECT_DOUBLE_EQ(parse_method("gmm-gmr-30").prefix, 0.3);
-  EXPECT_TRUE(parse_method("conservative").stochastic());
-  EXPECT_FALSE(parse_method("min-jerk").stochastic());
-  EXPECT_EQ(default_methods().size(), 11u);
-  for (const char* bad : {"gmm-gmr-0", "gmm-gmr-101", "gmm-gmr-x", "ioc2", "gmm-gmr-joint-"}) {
-    EXPECT_THROW(parse_method(bad), InputError) << bad;
-  }
-  EXPECT_THROW(parse_methods({"ioc", "ioc"}), InputError);
-  EXPECT_THROW(parse_methods({}), InputError);
-  EXPECT_EQ(condition_name("ioc", true), "ioc-replan");
 }
 
 }  // namespace

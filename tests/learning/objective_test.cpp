@@ -176,8 +176,8 @@ TEST(ObjectiveTest, FeatureDataSubsetAndValidation) {
     EXPECT_NE(std::string(e.what()).find("feature b"), std::string::npos) << e.what();
   }
   EXPECT_THROW(data.add(Vector::Zero(2), Matrix(), 0), std::invalid_argument);
-  EXPECT_EQ(parse_objective("original", "objective"), Objective::original);
-  EXPECT_THROW(parse_objective("cmaes", "objective"), InputError);
+  EXPECT_EQ(parse_enum<Objective>("original", "objective"), Objective::original);
+  EXPECT_THROW(parse_enum<Objective>("cmaes", "objective"), InputError);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "planning_data.hpp"
+#include "reachcast/baselines/presets.hpp"
 #include "reachcast/pipeline.hpp"
 
 namespace reachcast {
@@ -34,8 +35,9 @@ ReplanResult run(bool replan, int threads, std::uint64_t seed = 5) {
   ReplanOptions replan_options;
   replan_options.replan = replan;
   replan_options.replan_iterations = 10;
-  return predict_reach(stomp, s.reach, cost_from_preset(Preset::conservative), s.limits, &s.scene,
-                       replan_options, seed);
+  PredictionRequest request = s.reach.request;
+  request.seed = seed;
+  return predict_motion(stomp, request, *preset_costs(Preset::conservative), replan_options);
 }
 
 TEST(Replanner, ExecutedMotionHasTheRecordedStartDurationAndEndsAtTheGoal) {
@@ -44,19 +46,20 @@ TEST(Replanner, ExecutedMotionHasTheRecordedStartDurationAndEndsAtTheGoal) {
     const ReplanResult r = run(replan, 1);
     ASSERT_EQ(r.status, ReplanStatus::ok) << r.brief_report();
     const Trajectory& e = r.executed;
-    EXPECT_EQ((e.positions.col(0) - s.reach.start).norm(), 0.0);
-    EXPECT_NEAR(e.duration(), s.reach.duration, 1e-9);
+    EXPECT_EQ((e.positions.col(0) - s.reach.request.start).norm(), 0.0);
+    EXPECT_NEAR(e.duration(), s.reach.request.duration, 1e-9);
     EXPECT_NEAR(e.dt, 0.01, 0.0005);
     KinematicsData fk;
     forward_kinematics(s.model, e.positions.col(e.num_waypoints() - 1), &fk);
-    EXPECT_LT((fk.point(Point::palm) - s.reach.goal).norm(), 0.01);
-    const JointLimits limits = limits_including(s.limits, s.reach.start, 0.01);
+    EXPECT_LT((fk.point(Point::palm) - s.reach.request.goal).norm(), 0.01);
+    const JointLimits& limits = s.reach.request.limits;
     for (Index i = 0; i < e.num_waypoints(); ++i) {
       EXPECT_TRUE(limits.contains(e.positions.col(i), 1e-6)) << "waypoint " << i;
     }
     // One plan every 0.1 s while at least half a step remains after it.
-    const int expected_plans = replan ? int(std::floor(s.reach.duration / 0.1 - 0.5)) + 1 : 1;
-    EXPECT_NEAR(r.plans, expected_plans, 1) << s.reach.duration;
+    const int expected_plans =
+        replan ? int(std::floor(s.reach.request.duration / 0.1 - 0.5)) + 1 : 1;
+    EXPECT_NEAR(r.plans, expected_plans, 1) << s.reach.request.duration;
   }
 }
 

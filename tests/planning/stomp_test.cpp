@@ -41,7 +41,7 @@ class StompRealReach : public ::testing::Test {
     problem_.duration = reach_.duration;
     problem_.limits = &limits_;
     options_.max_iterations = 15;
-    options_.seed = 42;
+    problem_.seed = 42;
     // Cheap cost: stay near the recorded motion (resampled to the waypoints), plus accelerations.
     Matrix target(kNumDof, 100);
     const Index frames = reach_.motion.cols();
@@ -70,11 +70,10 @@ TEST(Stomp, FixedEndQuadraticCostRecoversTheKnownOptimum) {
   const HumanModel model = HumanModel::load_default();
   const JointLimits limits = box_limits(2.0);
   StompOptions options;
-  options.goal_set = false;
+  options.end = EndCondition::fixed;
   options.num_waypoints = 40;
   options.max_iterations = 100;
   options.convergence_tolerance = 0;
-  options.seed = 3;
   const GoalSetStomp stomp(model, options);
 
   const Configuration a = Configuration::Constant(-0.3), b = Configuration::Constant(0.4);
@@ -88,6 +87,7 @@ TEST(Stomp, FixedEndQuadraticCostRecoversTheKnownOptimum) {
   problem.duration = 1.0;
   problem.limits = &limits;
   problem.initial = &bent;
+  problem.seed = 3;
   const QuadraticCost cost(line.positions, 1.0, 0.0);
   const StompResult r = stomp.plan(problem, cost);
   ASSERT_TRUE(r.usable()) << r.brief_report();
@@ -108,7 +108,7 @@ TEST(Stomp, PlanarMinimumAccelerationPathIsRecoveredFromABentStart) {
   const JointLimits limits = box_limits(2.0);
   constexpr int kN = 100;
   StompOptions options;
-  options.goal_set = false;
+  options.end = EndCondition::fixed;
   options.num_waypoints = kN;
   options.convergence_tolerance = 0;
   options.planned = DofMask{};
@@ -120,7 +120,6 @@ TEST(Stomp, PlanarMinimumAccelerationPathIsRecoveredFromABentStart) {
   // σ ends near 1 % of the cost and 10 % of the bend. A 30 times smaller σ still crosses the bend
   // in the 200 iterations and puts the floor well inside the tolerances below.
   options.noise_stddev = 5e-5;
-  options.seed = 3;
   const GoalSetStomp stomp(model, options);
 
   Configuration a = Configuration::Zero(), b = Configuration::Zero();
@@ -140,6 +139,7 @@ TEST(Stomp, PlanarMinimumAccelerationPathIsRecoveredFromABentStart) {
   problem.duration = 1.0;
   problem.limits = &limits;
   problem.initial = &bent;
+  problem.seed = 3;
   const QuadraticCost cost(Matrix(), 0.0, 1.0);  // Σ‖ξ_{i+1} − 2ξ_i + ξ_{i−1}‖²
   const StompResult r = stomp.plan(problem, cost);
   ASSERT_TRUE(r.usable()) << r.brief_report();
@@ -180,22 +180,22 @@ TEST_F(StompRealReach, ReachesTheGoalWithinLimitsAndBestCostNeverIncreases) {
   EXPECT_LT(r.cost, r.cost_history.front());  // improves on the seed
 }
 
-// With end_at_rest the noise, the updates and the goal-set projection all reach the free end with
-// zero slope, and the seed ends at rest: the plan arrives at the goal and stops there (its last
-// step is a small fraction of its largest), while the original's free end keeps a slope.
+// With a free end at rest the noise, the updates and the goal-set projection all reach the free end
+// with zero slope, and the seed ends at rest: the plan arrives at the goal and stops there (its
+// last step is a small fraction of its largest), while the original's free end keeps a slope.
 TEST_F(StompRealReach, FreeEndAtRestStopsAtTheGoal) {
   auto last_step_ratio = [](const Trajectory& t) {
     const Matrix steps = t.positions.rightCols(99) - t.positions.leftCols(99);
     return steps.col(98).norm() / steps.colwise().norm().maxCoeff();
   };
-  options_.end_at_rest = true;
+  options_.end = EndCondition::free_at_rest;
   const StompResult rest = GoalSetStomp(model_, options_).plan(problem_, *cost_);
   ASSERT_TRUE(rest.usable()) << rest.brief_report();
   EXPECT_LE(rest.goal_error, 0.01);
   for (int i = 0; i < 100; ++i)
     EXPECT_TRUE(limits_.contains(rest.trajectory.positions.col(i))) << i;
   EXPECT_LT(last_step_ratio(rest.trajectory), 0.05) << rest.brief_report();
-  options_.end_at_rest = false;
+  options_.end = EndCondition::free;
   const StompResult original = GoalSetStomp(model_, options_).plan(problem_, *cost_);
   ASSERT_TRUE(original.usable()) << original.brief_report();
   EXPECT_GT(last_step_ratio(original.trajectory), last_step_ratio(rest.trajectory));
@@ -214,7 +214,7 @@ TEST_F(StompRealReach, BitIdenticalForAnyThreadCount) {
   EXPECT_EQ(one.cost_history, two.cost_history);
   EXPECT_EQ(one.cost_history, three.cost_history);
   // A different seed explores differently.
-  options_.seed = 43;
+  problem_.seed = 43;
   const StompResult other = GoalSetStomp(model_, options_).plan(problem_, *cost_);
   EXPECT_NE(one.cost_history, other.cost_history);
 }
@@ -299,13 +299,13 @@ TEST(StompOptions, ValidateNamesFieldAndConstraint) {
   options.num_rollouts = 0;
   try {
     options.validate();
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "StompOptions::num_rollouts = 0. Violated constraint: num_rollouts > 0");
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
+    EXPECT_STREQ(e.what(), "stomp.num_rollouts = 0: expected num_rollouts > 0");
   }
   options = StompOptions{};
   options.num_reused_rollouts = 20;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
 }
 
 }  // namespace

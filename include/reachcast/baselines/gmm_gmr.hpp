@@ -11,6 +11,7 @@
 /// the partner's 16 values at the same time index to the classification vector.
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@
 #include "reachcast/core/trajectory.hpp"
 #include "reachcast/io/recording.hpp"
 #include "reachcast/model/human_model.hpp"
+#include "reachcast/planning/predictor.hpp"
+#include "reachcast/planning/predictor_registry.hpp"
 #include "reachcast/scene/scene.hpp"
 
 namespace reachcast {
@@ -35,6 +38,13 @@ const std::array<int, kGmmGmrDofs>& gmm_gmr_dofs();
 /// the pelvis translation minus the first frame's. Angles as stored (recordings are unwrapped).
 /// @throws InputError for fewer than 2 frames; std::invalid_argument for num_points < 2.
 Matrix gmm_gmr_points(const Recording& recording, int num_points);
+
+/// The time-index points of an observed prefix of a reach lasting `duration`: the points
+/// t = 0, 1, … whose times t·duration/(num_points − 1) the observation covers (to 1e-9 of the
+/// duration), interpolated linearly from its frames, as gmm_gmr_points computes them on a whole
+/// recording. At least the first point.
+/// @throws InputError for an observation without frames or a duration that is not positive.
+Matrix gmm_gmr_prefix_points(const Motion& observed, double duration, int num_points);
 
 /// Goal class of a motion: index of the scene obstacle nearest to the palm at its last frame
 /// (Scene::nearest_obstacle), −1 for an empty scene.
@@ -84,16 +94,17 @@ struct GmmGmrClassReport {
   std::string message;
 };
 
-class GmmGmrPredictor {
+/// The fitted per-class mixtures (GmmGmrPredictor predicts with them).
+class GmmGmrModel {
  public:
   /// Fits the per-class mixtures. `labels[i]` is the class of `actives[i]` (any integers, e.g.
   /// goal_class()); `partners` (optional, same size) selects the joint variant.
   /// @throws InputError for empty or mismatched inputs, or a recording with fewer than 2 frames;
   /// std::invalid_argument for invalid options. EM failures are in reports() / usable().
-  static GmmGmrPredictor fit(const std::vector<Recording>& actives,
-                             const std::vector<Recording>* partners,
-                             const std::vector<int>& labels,
-                             const GmmGmrOptions& options = {});
+  static GmmGmrModel fit(const std::vector<Recording>& actives,
+                         const std::vector<Recording>* partners,
+                         const std::vector<int>& labels,
+                         const GmmGmrOptions& options = {});
 
   /// True if every mixture was fitted (converged or at the iteration limit).
   bool usable() const { return usable_; }
@@ -115,6 +126,9 @@ class GmmGmrPredictor {
   Vector class_log_likelihoods(const Recording& observed,
                                const Recording* partner,
                                double fraction) const;
+  /// The same on prefix points ((1 + 16) × count each, gmm_gmr_prefix_points); `partner`
+  /// (required for the joint variant) as many columns.
+  Vector class_log_likelihoods(const Matrix& active, const Matrix* partner) const;
   /// The label with the highest class_log_likelihoods().
   int classify(const Recording& observed, const Recording* partner, double fraction) const;
   /// GMR mean E[x | t] of a class at t = 0..num_points−1 (16 × num_points, pelvis relative).
@@ -130,6 +144,11 @@ class GmmGmrPredictor {
                      double fraction,
                      int num_waypoints = 100,
                      int* recognised_class = nullptr) const;
+  /// The class mean of `label` from `start` over `duration` (see predict).
+  Trajectory mean_motion(int label,
+                         const Configuration& start,
+                         double duration,
+                         int num_waypoints) const;
 
  private:
   int class_index(int label) const;
@@ -146,5 +165,41 @@ class GmmGmrPredictor {
   int num_points_ = 100;
   std::string message_;
 };
+
+/// GMM-GMR with early classification as a Predictor ("gmm-gmr-P", "gmm-gmr-joint-P"):
+/// classifies the reach from request.observed (and request.observed_partner for the joint
+/// variant), then predicts the recognised class's mean motion from request.start over
+/// request.duration. Deterministic, no re-planning; granted the first `fraction` of a recorded
+/// reach by the whole-motion protocols (observed_fraction).
+class GmmGmrPredictor : public Predictor {
+ public:
+  /// Prediction::recognised is the recognised class label (goal_class: the obstacle holding the
+  /// goal, as request.goal_obstacle names it).
+  GmmGmrPredictor(std::string name,
+                  const HumanModel& human,
+                  std::shared_ptr<const GmmGmrModel> model,
+                  double fraction);
+  const std::string& name() const override { return name_; }
+  bool stochastic() const override { return false; }
+  bool replans() const override { return false; }
+  double observed_fraction() const override { return fraction_; }
+  bool needs_partner() const override { return model_->joint(); }
+  bool infers_goal() const override { return true; }
+  /// @throws InputError for a request without observed frames, or without the partner's for the
+  /// joint variant.
+  Prediction predict(const PredictionRequest& request) const override;
+  const GmmGmrModel& model() const { return *model_; }
+
+ private:
+  std::string name_;
+  const HumanModel* human_;
+  std::shared_ptr<const GmmGmrModel> model_;
+  double fraction_;
+};
+
+/// The registry entry of the family "gmm-gmr-P" (joint: "gmm-gmr-joint-P"), P an integer
+/// percentage in [1, 100] observed. Needs PredictorContext::training and a scene (the goal
+/// classes are its obstacles); the mixtures are fitted once per context and family.
+PredictorEntry gmm_gmr_entry(bool joint);
 
 }  // namespace reachcast

@@ -18,10 +18,11 @@
 /// that do not move the palm, which is closer to how people reach and keeps the elbow away from
 /// the limits.
 
-#include "reachcast/baselines/request.hpp"
 #include "reachcast/model/human_model.hpp"
 #include "reachcast/planning/dof_mask.hpp"
 #include "reachcast/planning/ik.hpp"  // min_jerk_timing
+#include "reachcast/planning/predictor.hpp"
+#include "reachcast/planning/predictor_registry.hpp"
 
 namespace reachcast {
 
@@ -66,8 +67,26 @@ Matrix min_jerk_palm_path(const Vector3& from, const Vector3& to, int num_waypoi
 /// every waypoint. The scene, partner and history are not used.
 /// @throws InputError for an invalid request (validate_request); std::invalid_argument for invalid
 ///         options.
-BaselineResult predict_min_jerk(const HumanModel& model,
-                                const PredictionRequest& request,
-                                const MinJerkOptions& options = {});
+Prediction predict_min_jerk(const HumanModel& model,
+                            const PredictionRequest& request,
+                            const MinJerkOptions& options = {});
+
+/// predict_min_jerk as a Predictor ("min-jerk": deterministic, no re-planning).
+class MinJerkPredictor : public Predictor {
+ public:
+  explicit MinJerkPredictor(const HumanModel& model, MinJerkOptions options = {});
+  const std::string& name() const override { return name_; }
+  bool stochastic() const override { return false; }
+  bool replans() const override { return false; }
+  Prediction predict(const PredictionRequest& request) const override;
+
+ private:
+  const HumanModel* model_;
+  MinJerkOptions options_;
+  std::string name_ = "min-jerk";
+};
+
+/// The registry entry of "min-jerk".
+PredictorEntry min_jerk_entry();
 
 }  // namespace reachcast

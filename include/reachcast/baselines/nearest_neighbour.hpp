@@ -29,10 +29,11 @@
 #include <string_view>
 #include <vector>
 
-#include "reachcast/baselines/request.hpp"
 #include "reachcast/io/recording.hpp"
 #include "reachcast/model/human_model.hpp"
 #include "reachcast/planning/goal_set_projection.hpp"
+#include "reachcast/planning/predictor.hpp"
+#include "reachcast/planning/predictor_registry.hpp"
 
 namespace reachcast {
 
@@ -73,9 +74,9 @@ struct NeighbourMatch {
   double score = 0.0;             ///< start + goal + partner_weight · partner distance
 };
 
-/// Retrieval over a fixed training set. Immutable after construction; predict() is const and
-/// thread-safe.
-class NearestNeighbourPredictor {
+/// Retrieval over a fixed training set ("nearest-neighbour": deterministic, no re-planning).
+/// Immutable after construction; predict() is const and thread-safe.
+class NearestNeighbourPredictor : public Predictor {
  public:
   /// @throws InputError if there is no motion, a motion has fewer than 2 frames or non-finite
   ///         values, or a partner's frame count differs from its active recording.
@@ -90,19 +91,28 @@ class NearestNeighbourPredictor {
   /// @throws InputError if every motion is excluded, or for an invalid request.
   NeighbourMatch nearest(const PredictionRequest& request, std::string_view exclude = {}) const;
 
+  const std::string& name() const override { return name_; }
+  bool stochastic() const override { return false; }
+  bool replans() const override { return false; }
   /// The retargeted neighbour (see the file comment). The message names the neighbour and the
   /// projection's outcome.
   /// @throws InputError as nearest().
-  BaselineResult predict(const PredictionRequest& request, std::string_view exclude = {}) const;
+  Prediction predict(const PredictionRequest& request) const override;
+  /// The same, skipping the motion named `exclude` (leave-one-out).
+  Prediction predict_excluding(const PredictionRequest& request, std::string_view exclude) const;
 
   /// Steps 1–4 of the retargeting for a given motion (tests, diagnostics).
-  BaselineResult retarget(int index, const PredictionRequest& request) const;
+  Prediction retarget(int index, const PredictionRequest& request) const;
 
  private:
   HumanModel model_;
   std::vector<TrainingMotion> motions_;
   NearestNeighbourOptions options_;
   std::vector<Vector3> start_palm_, end_palm_, partner_palm_;
+  std::string name_ = "nearest-neighbour";
 };
+
+/// The registry entry of "nearest-neighbour" (needs PredictorContext::training).
+PredictorEntry nearest_neighbour_entry();
 
 }  // namespace reachcast

@@ -15,8 +15,10 @@
 /// conservative preset's distance weights are small on the normalised scale, while the obstacle
 /// weight 1000 is shared by every method (it is not learned).
 
+#include <memory>
 #include <string>
 
+#include "reachcast/core/enum_names.hpp"
 #include "reachcast/features/feature_set.hpp"
 #include "reachcast/features/weights.hpp"
 #include "reachcast/planning/feature_cost.hpp"
@@ -24,7 +26,11 @@
 namespace reachcast {
 
 enum class Preset { aggressive, conservative };
-std::string to_string(Preset preset);
+template <>
+struct EnumNames<Preset> {
+  static constexpr std::array<std::pair<Preset, std::string_view>, 2> values{
+      {{Preset::aggressive, "aggressive"}, {Preset::conservative, "conservative"}}};
+};
 /// "aggressive" or "conservative". @throws InputError otherwise, naming the valid ones.
 Preset parse_preset(const std::string& name);
 
@@ -36,5 +42,7 @@ struct PresetCost {
 };
 
 PresetCost preset_cost(Preset preset);
+/// The preset as the planner's cost factory.
+std::shared_ptr<const FeatureCostFactory> preset_costs(Preset preset);
 
 }  // namespace reachcast

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace reachcast {
@@ -15,6 +16,20 @@ class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
+
+/// An invalid option value (from the command line, an options file or a caller's options struct):
+/// input like any other, so the CLI reports it in one line with exit code 2.
+class OptionError : public InputError {
+ public:
+  explicit OptionError(const std::string& message) : InputError(message) {}
+};
+
+/// `text` cut to at most 60 characters (with "..." when cut), for echoing input in messages.
+inline std::string bounded_text(std::string_view text) {
+  constexpr std::size_t kMax = 60;
+  if (text.size() <= kMax) return std::string(text);
+  return std::string(text.substr(0, kMax - 3)) + "...";
+}
 
 namespace detail {
 template <typename... Parts>
@@ -30,6 +45,12 @@ std::string concat(Parts&&... parts) {
 template <typename... Parts>
 void check_input(bool condition, Parts&&... parts) {
   if (!condition) throw InputError(detail::concat(std::forward<Parts>(parts)...));
+}
+
+/// Throws OptionError with the concatenated message parts unless `condition` holds.
+template <typename... Parts>
+void check_option(bool condition, Parts&&... parts) {
+  if (!condition) throw OptionError(detail::concat(std::forward<Parts>(parts)...));
 }
 
 /// Throws std::invalid_argument (API misuse by a programmer) unless `condition` holds.

@@ -16,4 +16,7 @@ struct Trajectory {
   double duration() const { return num_waypoints() > 1 ? dt * double(num_waypoints() - 1) : 0.0; }
 };
 
+/// Linear interpolation of a uniformly timed trajectory at time t (clamped to its span).
+Configuration sample_trajectory(const Trajectory& trajectory, double t);
+
 }  // namespace reachcast

@@ -14,12 +14,12 @@
 ///     final palm position as the goal, its duration, the partner's recording, the scene),
 ///     scored with score_prediction against the recording.
 ///
-/// Conditions. `ioc`, `aggressive`, `conservative` are Goal Set STOMP predictions through
-/// predict_reach, with re-planning (partner following its recording) and without (partner at its
-/// first configuration). `min-jerk`, `nearest-neighbour` and the GMM-GMR methods do not re-plan
-/// and get replan = no only. Every prediction is on the same time grid, round(duration / 0.01)
-/// steps over the recorded duration (the re-planner's executed grid), because the DTW totals are
-/// unnormalised and would otherwise depend on each method's number of waypoints.
+/// Conditions. Every method comes from the registry (prediction/registry.hpp); a method that
+/// re-plans (PredictorEntry::can_replan) also gets re-planning rows (partner following its
+/// recording), the others single-plan rows only. Every prediction is on the same time grid,
+/// round(duration / 0.01) steps over the recorded duration (grid_waypoints, the re-planner's
+/// executed grid), because the DTW totals are unnormalised and would otherwise depend on each
+/// method's number of waypoints.
 ///
 /// Runs and seeds. Run k of test motion m uses the seed RandomStream(seed, m, k).next_u64() for
 /// every stochastic method (common random numbers across methods). The deterministic methods
@@ -29,8 +29,9 @@
 /// in parallel over (method, replan, motion, run) with STOMP single-threaded inside, so every
 /// number is bit-identical for any thread count.
 ///
-/// GMM-GMR needs goal classes: the nearest scene obstacle of each final palm (goal_class).
-/// Without a scene the GMM rows are skipped, with a warning in the report.
+/// A method that cannot run in the experiment's context (GMM-GMR without a scene for its goal
+/// classes) is skipped with a warning in the report; rows of a method that needs the partner
+/// are skipped for test motions without one.
 
 #include <cstdint>
 #include <functional>
@@ -38,47 +39,53 @@
 #include <vector>
 
 #include "reachcast/evaluation/scores.hpp"
-#include "reachcast/experiments/methods.hpp"
 #include "reachcast/io/recording.hpp"
+#include "reachcast/learning/learn.hpp"
 #include "reachcast/learning/sampler.hpp"
 #include "reachcast/model/human_model.hpp"
+#include "reachcast/planning/replanner.hpp"
 #include "reachcast/planning/stomp.hpp"
+#include "reachcast/prediction/registry.hpp"
 #include "reachcast/scene/scene.hpp"
 
 namespace reachcast {
 
-/// Options shared by the protocols.
+/// Options shared by the protocols. The planner, re-planner and learner options are nested as
+/// they are; the experiment sets only what its protocol decides (which rows re-plan, which
+/// demonstrations are cut, the threads of learning).
 struct ExperimentOptions {
   int runs = 10;           ///< stochastic runs per test motion (the paper's 10)
   std::uint64_t seed = 1;  ///< seed of the predictions (see the file comment)
   int threads = 0;         ///< worker threads (0 = all cores); results do not depend on it
-  int samples = 300;       ///< IOC samples per demonstration
-  std::string regularizer = "0.01";  ///< IOC L1 regulariser: θ ≥ 0 or "auto" (paper: 0.01)
-  std::uint64_t learn_seed = SamplerOptions{}.seed;  ///< seed of the IOC sampler (original's)
-  int max_iterations = 200;  ///< STOMP iterations of a plan (the original's 200)
-  /// Stop a plan early by StompOptions' convergence test. Off by default: the original ran every
-  /// plan for its 200 iterations, and on the 58/15 T-RO split stopping early (after 10–20
-  /// iterations, typically) costs 0.9 task / 3.8 joint DTW points (docs/results.md).
-  bool converge = false;
-  int replan_iterations = 0;  ///< iterations of the re-plans after the first (0 = max_iterations)
-  bool replan_rows = true;    ///< also the re-planning rows of the STOMP methods
-  SeedTiming seed_timing = StompOptions{}.seed_timing;  ///< timing of the first plan's seed
-  bool end_at_rest = StompOptions{}.end_at_rest;        ///< StompOptions::end_at_rest
-  /// StompOptions::limits_in_sampling_metric (false: the original's joint-limit metric).
-  bool limits_in_sampling_metric = StompOptions{}.limits_in_sampling_metric;
-  /// SamplerOptions::limits_in_sampling_metric of the IOC sampler.
-  bool sampler_limits_in_sampling_metric = SamplerOptions{}.limits_in_sampling_metric;
   std::vector<std::string> methods = default_methods();
+  bool replan_rows = true;  ///< also the re-planning rows of the methods that re-plan
   /// Weights files to use instead of learning (single plans / re-planning); empty = learn them.
-  /// Lets several experiments share one learning, e.g. to compare planner options.
   std::string weights_noreplan, weights_replan;
   bool force = false;    ///< overwrite an existing output folder
   int plot_motions = 3;  ///< test motions whose palm paths are plotted
+  /// Every plan runs its iteration cap (no early stop), one thread per plan (rows run in
+  /// parallel).
+  StompOptions stomp = [] {
+    StompOptions o;
+    o.convergence_tolerance = 0.0;
+    o.num_threads = 1;
+    return o;
+  }();
+  ReplanOptions replan;  ///< `replan` itself is set per row
+  /// The paper's regulariser θ = 0.01; `demos.cut` is set per weight set and `threads` is the
+  /// experiment's.
+  LearnOptions learn = [] {
+    LearnOptions o;
+    o.regularizer = "0.01";
+    return o;
+  }();
   /// Progress lines (one per finished row, with elapsed time and ETA); empty = silent.
   std::function<void(const std::string&)> progress;
 
-  /// @throws InputError naming the option, its value and the constraint (options come from the
-  /// command line).
+  /// The 2016 code's planner and sampler (StompOptions / LearnOptions::original_2016()).
+  static ExperimentOptions original_2016();
+  static const OptionTable<ExperimentOptions>& fields();
+  /// @throws OptionError naming the option, its value and the constraint.
   void validate() const;
 };
 
@@ -141,6 +148,9 @@ struct ExperimentResult {
   double seconds = 0.0;
 };
 
+/// Folder name of a condition: "<method>-replan" or "<method>-noreplan".
+std::string condition_name(const std::string& method, bool replan);
+
 /// Runs the comparison of `input` and writes OUT (see the file comment and docs in the report):
 /// scores.csv, predictions/<condition>/<motion>-run<k>.csv, weights-noreplan.json,
 /// weights-replan.json, report.md, plots/*.svg.
@@ -179,6 +189,24 @@ ExperimentResult run_leave_one_out(const std::string& data_dir,
                                    const HumanModel& model,
                                    const ExperimentOptions& options,
                                    const std::string& out_dir);
+
+/// Options of the demo (the main job on the embedded recordings).
+struct DemoOptions {
+  int threads = 0;
+  int samples = 60;  ///< IOC samples per demonstration
+  std::uint64_t seed = 1;
+  std::function<void(const std::string&)> progress;
+};
+
+/// The main job on a folder of pairs with scene.json (the embedded subset): every fourth pair is
+/// a test motion, the others train; a small generalisation experiment with every method (one
+/// run, 100 iterations, 30 per re-plan), written to `out_dir` (overwritten). `announce` receives
+/// one line saying what is about to run.
+ExperimentResult run_demo(const std::string& data_dir,
+                          const HumanModel& model,
+                          const DemoOptions& options,
+                          const std::string& out_dir,
+                          const std::function<void(const std::string&)>& announce = {});
 
 /// Significant interference: train on train_dir, test on the motions of test_dir whose partner
 /// comes within `threshold` metres of the active hand (partner_hand_distance, select_interfering).

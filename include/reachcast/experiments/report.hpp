@@ -45,6 +45,10 @@ struct ReportContext {
 /// min-jerk comparison, the plots.
 std::string report_markdown(const ReportContext& context, const ExperimentResult& result);
 
+/// Mean DTW per condition as a small fixed-width text table (method, DTW task, DTW joints), in
+/// the rows' order: what the demo prints.
+std::string condition_means_table(const ExperimentResult& result);
+
 /// Box plot with the individual values (strip) of one DTW metric per condition.
 std::string dtw_distribution_svg(const std::vector<ScoreRow>& rows,
                                  const std::vector<std::string>& methods,

@@ -133,6 +133,9 @@ Motion to_motion(const Recording& recording);
 /// configuration are kept. The report is copied, dt statistics recomputed.
 Recording resample(const Recording& recording, double dt);
 
+/// The motion's configurations at the ascending `times` by linear interpolation between its
+/// frames (clamped to its span). @throws InputError for a motion without frames.
+Matrix interpolate(const Motion& motion, const std::vector<double>& times);
 /// `num_waypoints` (≥ 2) waypoints uniformly over the duration, dt = duration /
 /// (N − 1), by linear interpolation; the last waypoint is the last frame.
 /// @throws InputError for fewer than 2 frames.

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "reachcast/core/options.hpp"
 #include "reachcast/learning/ioc.hpp"
 #include "reachcast/learning/objective.hpp"
 
@@ -32,6 +33,7 @@ struct CrossValidationOptions {
   IocOptions ioc;   ///< learning options; ioc.regularizer is replaced by each candidate
   int threads = 1;  ///< parallel (θ, fold) jobs; 0 = hardware. Results do not depend on it.
 
+  static const OptionTable<CrossValidationOptions>& fields();
   /// @throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
 };

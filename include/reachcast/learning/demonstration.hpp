@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "reachcast/core/motion.hpp"
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/trajectory.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/features/feature_set.hpp"
@@ -35,6 +36,7 @@ struct DemonstrationOptions {
   /// A recording whose palm moves less than this along its path (m) has no motion.
   double min_palm_path = 0.01;
 
+  static const OptionTable<DemonstrationOptions>& fields();
   /// @throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
 };

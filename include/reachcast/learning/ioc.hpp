@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/features/normalization.hpp"
 #include "reachcast/features/weights.hpp"
@@ -55,6 +56,7 @@ struct IocOptions {
   /// not tell how much a penetration costs.
   std::map<std::string, double> fixed_weights{{"obstacle/penetration", 1000.0}};
 
+  static const OptionTable<IocOptions>& fields();
   /// @throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
 };

@@ -55,6 +55,9 @@ struct LearnOptions {
   std::function<void(const std::string&)> progress;
 
   /// @throws std::invalid_argument for invalid member options;
+  /// The 2016 code's sampler (SamplerOptions::original_2016()).
+  static LearnOptions original_2016();
+  static const OptionTable<LearnOptions>& fields();
   /// @throws InputError naming `regularizer` if it is neither "auto" nor a number ≥ 0.
   void validate() const;
 };

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "reachcast/core/enum_names.hpp"
 #include "reachcast/core/types.hpp"
 
 namespace reachcast {
@@ -31,10 +32,11 @@ enum class Objective {
   original  ///< Σ exp(−Δcost) of the authors' MATLAB code
 };
 
-/// "paper", "original".
-const char* to_string(Objective objective);
-/// Inverse of to_string. @throws InputError naming `field`, the value and the valid names.
-Objective parse_objective(const std::string& text, const std::string& field);
+template <>
+struct EnumNames<Objective> {
+  static constexpr std::array<std::pair<Objective, std::string_view>, 2> values{
+      {{Objective::paper, "paper"}, {Objective::original, "original"}}};
+};
 
 /// Largest exponent of the original objective before clamping: e^600 ≈ 4e260, so sums over
 /// millions of samples stay finite.

@@ -47,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/trajectory.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/features/feature_set.hpp"
@@ -93,6 +94,9 @@ struct SamplerOptions {
   /// Keep the accepted sample trajectories in the result (tests, plots; memory N·23·8 B each).
   bool keep_trajectories = false;
 
+  /// The 2016 code's behaviour: joint limits projected in the fixed-end metric.
+  static SamplerOptions original_2016();
+  static const OptionTable<SamplerOptions>& fields();
   /// @throws std::invalid_argument naming the field, its value and the constraint (including a
   /// goal-set tolerance above 5 mm).
   void validate() const;

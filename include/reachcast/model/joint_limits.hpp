@@ -54,6 +54,12 @@ struct JointLimits {
   static JointLimits load(const std::string& path);
 };
 
+/// `limits` widened where needed so that q lies `margin` inside them.
+JointLimits limits_including(const JointLimits& limits, const Configuration& q, double margin);
+
+/// The limits file shipped for the T-RO model (models/tro2016_limits.json, beside the model file).
+std::string default_limits_path();
+
 /// `angle` shifted by 2πk into [lower, lower + 2π).
 double wrap_into(double angle, double lower);
 

@@ -26,6 +26,9 @@ struct KinematicsData {
 /// Computes all joint frames, joint centres and the hand frame at configuration q.
 void forward_kinematics(const HumanModel& model, const Configuration& q, KinematicsData* data);
 
+/// The palm point at configuration q (forward_kinematics on a local workspace).
+Vector3 palm_point(const HumanModel& model, const Configuration& q);
+
 /// Position Jacobian (3 × 23) of the palm point, from data filled by forward_kinematics.
 void palm_jacobian(const HumanModel& model,
                    const KinematicsData& data,

@@ -4,8 +4,10 @@
 
 #include <memory>
 
+#include "reachcast/core/motion.hpp"
 #include "reachcast/core/trajectory.hpp"
 #include "reachcast/core/types.hpp"
+#include "reachcast/model/human_model.hpp"
 
 namespace reachcast {
 
@@ -34,6 +36,31 @@ class TrajectoryCost {
 
   /// Whether configuration q collides (STOMP refuses a colliding start). Default: never.
   virtual bool in_collision(const Configuration& q, CostWorkspace* workspace) const;
+};
+
+class Scene;
+
+/// What the cost of one plan depends on besides its trajectory: where and when the plan starts
+/// within the prediction (re-planning makes one plan every step), the surroundings and the
+/// motion executed before it.
+struct PlanContext {
+  const HumanModel* model = nullptr;  ///< required
+  const Scene* scene = nullptr;       ///< static obstacles; nullptr = none
+  int goal_obstacle = -1;             ///< obstacle holding the goal (contact rule), −1 = none
+  /// The partner's motion from the prediction's start (nullptr = no partner); the cost reads it
+  /// at `time` (and over the plan's horizon if it forecasts).
+  std::shared_ptr<const Motion> partner;
+  double time = 0.0;      ///< s, the plan's start since the prediction's start
+  double duration = 0.0;  ///< s, the plan's duration
+  /// kNumDof × H configurations executed before the plan's start, oldest first.
+  Matrix history;
+};
+
+/// Makes the cost of each plan of a prediction. Implementations are immutable and thread-safe.
+class CostFactory {
+ public:
+  virtual ~CostFactory();
+  virtual std::unique_ptr<TrajectoryCost> make(const PlanContext& context) const = 0;
 };
 
 /// c_i = target_weight·‖ξ_i − ξ*_i‖² + acceleration_weight·‖ξ_{i+1} − 2ξ_i + ξ_{i−1}‖² (interior

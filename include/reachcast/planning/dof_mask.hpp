@@ -3,6 +3,7 @@
 
 #include <array>
 
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/model/human_model.hpp"
 
@@ -39,5 +40,35 @@ inline DofMask arm_and_pelvis_translation_dofs() {
   mask[dof::kPelvisTransX] = mask[dof::kPelvisTransY] = mask[dof::kPelvisTransZ] = true;
   return mask;
 }
+
+/// A DoF mask as option text: "all", "none", "arm" (arm_dofs()) or comma-separated DoF names.
+template <>
+struct OptionValue<DofMask> {
+  static constexpr OptionKind kind = OptionKind::text;
+  static std::string format(const DofMask& mask) {
+    if (mask == all_dofs()) return "all";
+    if (mask == arm_dofs()) return "arm";
+    std::string out;
+    for (int d = 0; d < kNumDof; ++d) {
+      if (mask[d]) out += (out.empty() ? "" : ",") + std::string(dof_names()[size_t(d)]);
+    }
+    return out.empty() ? "none" : out;
+  }
+  static DofMask parse(std::string_view text, std::string_view key) {
+    if (text == "all") return all_dofs();
+    if (text == "arm") return arm_dofs();
+    DofMask mask{};
+    if (text == "none") return mask;
+    for (const auto& name : OptionValue<std::vector<std::string>>::parse(text, key)) {
+      bool found = false;
+      for (int d = 0; d < kNumDof; ++d) {
+        if (dof_names()[size_t(d)] == name) mask[d] = found = true;
+      }
+      check_option(found, "option '", key, "': '", bounded_text(name),
+                   "' is not a DoF name, expected all, none, arm or names such as rElbowZ");
+    }
+    return mask;
+  }
+};
 
 }  // namespace reachcast

@@ -46,4 +46,27 @@ class FeatureCost : public TrajectoryCost {
   FeatureCostOptions options_;
 };
 
+/// The feature cost of each plan: the partner held at its configuration at the plan's start, the
+/// plan's history and goal obstacle, the default contact rule.
+class FeatureCostFactory : public CostFactory {
+ public:
+  /// @param weights features->size() effective weights.
+  FeatureCostFactory(std::shared_ptr<const FeatureSet> features,
+                     Vector weights,
+                     FeatureCostOptions options = {});
+
+  const FeatureSet& features() const { return *features_; }
+  const Vector& weights() const { return weights_; }
+  const FeatureCostOptions& options() const { return options_; }
+
+  /// The FeatureContext of a plan (what make() gives its FeatureCost).
+  FeatureContext feature_context(const PlanContext& plan) const;
+  std::unique_ptr<TrajectoryCost> make(const PlanContext& plan) const override;
+
+ private:
+  std::shared_ptr<const FeatureSet> features_;
+  Vector weights_;
+  FeatureCostOptions options_;
+};
+
 }  // namespace reachcast

@@ -15,6 +15,7 @@
 
 #include <string>
 
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/model/joint_limits.hpp"
 #include "reachcast/model/kinematics.hpp"
@@ -42,6 +43,7 @@ struct GoalSetOptions {
   /// DoFs the projection may move (default: torso, shoulder rotations, elbow, wrist).
   DofMask movable = arm_dofs();
 
+  static const OptionTable<GoalSetOptions>& fields();
   /// @throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
 };

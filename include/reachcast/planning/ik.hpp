@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/trajectory.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/model/joint_limits.hpp"
@@ -25,6 +26,7 @@ struct IkOptions {
   /// DoFs IK may move (default: torso, shoulder rotations, elbow, wrist).
   DofMask movable = arm_dofs();
 
+  static const OptionTable<IkOptions>& fields();
   /// @throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
 };

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/model/joint_limits.hpp"
 #include "reachcast/planning/band_matrix.hpp"
@@ -64,6 +65,7 @@ struct JointLimitProjectionOptions {
   /// Cap on band factorisations per DoF (0 = 10·n + 20).
   int max_iterations = 0;
 
+  static const OptionTable<JointLimitProjectionOptions>& fields();
   /// @throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
 };

@@ -18,6 +18,7 @@
 
 #include <string>
 
+#include "reachcast/core/enum_names.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/planning/band_matrix.hpp"
@@ -26,14 +27,24 @@ namespace reachcast {
 
 /// Derivative whose squared finite differences define the metric.
 enum class SmoothnessOrder { acceleration, jerk };
-std::string to_string(SmoothnessOrder order);
+template <>
+struct EnumNames<SmoothnessOrder> {
+  static constexpr std::array<std::pair<SmoothnessOrder, std::string_view>, 2> values{
+      {{SmoothnessOrder::acceleration, "acceleration"}, {SmoothnessOrder::jerk, "jerk"}}};
+};
 
 /// Whether the last waypoint is free (goal set) or held like the start (classic STOMP).
 /// free_at_rest: free, and the trajectory rests after it (the values past the end equal the last
 /// waypoint), so noise and updates reach the end with zero slope: the end moves on the goal set
 /// while the motion still stops there, as people's reaches do (no free offset).
 enum class EndCondition { free, fixed, free_at_rest };
-std::string to_string(EndCondition end);
+template <>
+struct EnumNames<EndCondition> {
+  static constexpr std::array<std::pair<EndCondition, std::string_view>, 3> values{
+      {{EndCondition::free, "free"},
+       {EndCondition::fixed, "fixed"},
+       {EndCondition::free_at_rest, "free-at-rest"}}};
+};
 
 /// How the stencil meets a held end (waypoint 0, and the last waypoint with EndCondition::fixed).
 enum class HeldEnd {
@@ -49,7 +60,11 @@ enum class HeldEnd {
   /// the held value are as smooth to the metric as to the cost (no kink next to the end).
   free_velocity,
 };
-std::string to_string(HeldEnd held);
+template <>
+struct EnumNames<HeldEnd> {
+  static constexpr std::array<std::pair<HeldEnd, std::string_view>, 2> values{
+      {{HeldEnd::at_rest, "at-rest"}, {HeldEnd::free_velocity, "free-velocity"}}};
+};
 
 /// Stencil of the finite difference (unit time step), first tap first.
 Vector finite_difference_stencil(SmoothnessOrder order);

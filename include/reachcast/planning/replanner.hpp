@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "reachcast/core/motion.hpp"
-#include "reachcast/features/feature_set.hpp"
-#include "reachcast/planning/feature_cost.hpp"
+#include "reachcast/planning/cost.hpp"
+#include "reachcast/planning/predictor.hpp"
 #include "reachcast/planning/stomp.hpp"
 
 namespace reachcast {
@@ -27,30 +27,9 @@ struct ReplanOptions {
   /// STOMP option (200).
   int replan_iterations = 0;
 
+  static const OptionTable<ReplanOptions>& fields();
   /// @throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
-};
-
-/// The person's motion to predict, and the partner.
-struct ReplanProblem {
-  Configuration start = Configuration::Zero();
-  Matrix history;  ///< kNumDof × H before the start (H = 0: the start repeated)
-  Vector3 goal = Vector3::Zero();
-  double duration = 0.0;  ///< s
-  const JointLimits* limits = nullptr;
-  /// The partner's recorded motion (its times from 0 at the start of the prediction); nullptr: no
-  /// partner. It is held at its configuration at each plan's start time.
-  const Motion* partner = nullptr;
-  std::uint64_t seed = 0;
-};
-
-/// The cost of one plan: the feature terms with the partner and history of that moment.
-struct ReplanCost {
-  const FeatureSet* features = nullptr;
-  FeatureContext context;  ///< model, scene, goal obstacle, contact rule (partner and history are
-                           ///< set per plan)
-  Vector weights;          ///< effective weights
-  FeatureCostOptions options;
 };
 
 enum class ReplanStatus {
@@ -77,16 +56,14 @@ struct ReplanResult {
   std::string brief_report() const;
 };
 
-/// Linear interpolation of a uniformly timed trajectory at time t (clamped to its span).
-Configuration sample_trajectory(const Trajectory& trajectory, double t);
-/// Linear interpolation of a motion on its own times at t (clamped to its span).
-Configuration sample_motion_at(const Motion& motion, double t);
-
-/// Predicts the motion from problem.start over problem.duration.
+/// Predicts the motion from request.start over request.duration with the costs of `costs`: one
+/// plan with the partner where it is at the start (options.replan false), or a plan every
+/// options.step against the partner's motion. The executed motion is on the grid of
+/// options.output_dt (request.num_waypoints is not used).
 /// @throws InputError for invalid input (as GoalSetStomp::plan).
 ReplanResult predict_motion(const GoalSetStomp& stomp,
-                            const ReplanProblem& problem,
-                            const ReplanCost& cost,
+                            const PredictionRequest& request,
+                            const CostFactory& costs,
                             const ReplanOptions& options = {});
 
 }  // namespace reachcast

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "reachcast/core/enum_names.hpp"
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/trajectory.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/model/human_model.hpp"
@@ -36,50 +38,35 @@ namespace reachcast {
 
 /// How the seed's waypoints are spaced along its configuration-space line.
 enum class SeedTiming { minimum_jerk, uniform };
+template <>
+struct EnumNames<SeedTiming> {
+  static constexpr std::array<std::pair<SeedTiming, std::string_view>, 2> values{
+      {{SeedTiming::minimum_jerk, "minimum-jerk"}, {SeedTiming::uniform, "uniform"}}};
+};
 
-/// "minimum-jerk" or "uniform" (the command-line spelling).
-std::string to_string(SeedTiming timing);
-/// @throws InputError naming the value and the accepted ones.
-SeedTiming parse_seed_timing(const std::string& text);
-
-/// Options of GoalSetStomp. Defaults are the original's (reference §2), except seed_timing and
-/// limits_in_sampling_metric, which fix defects of the original (their comments say how much).
+/// Options of GoalSetStomp. The defaults follow the paper (reference §2) except where
+/// docs/decisions.md says why they differ; original_2016() restores the 2016 code's behaviour.
 struct StompOptions {
   int num_waypoints = 100;      ///< N
-  int max_iterations = 200;     ///< the original ran exactly 200
+  int max_iterations = 200;     ///< iteration cap
   int num_rollouts = 20;        ///< rollouts per iteration, reused ones included
   int num_reused_rollouts = 5;  ///< best rollouts carried to the next iteration
   double sensitivity = 10.0;    ///< h of the per-time-step weighting
   /// Noise σ_d = noise_stddev · range_d / 6 (range from the joint limits; 2π if unbounded).
   double noise_stddev = 0.0015;
-  /// Free variables after the end: round(N / free_end_ratio) (37 for N = 100).
+  /// Free variables after the end with EndCondition::free: round(N / free_end_ratio).
   double free_end_ratio = 2.7;
-  /// true: the last waypoint is free and projected onto the goal point (Goal Set STOMP).
-  /// false: classic STOMP, the last waypoint is held at the seed's end.
-  bool goal_set = true;
+  /// The last waypoint: free and projected onto the goal point (Goal Set STOMP), free and resting
+  /// (the motion stops on the goal set), or held at the seed's end (classic STOMP).
+  EndCondition end = EndCondition::free;
   /// How the sampling metric (noise, smoothing M, joint-limit projection) meets the held start
-  /// (and the held end with goal_set = false). `at_rest` is the original's: the noise vanishes
-  /// with its velocity at a held end, so STOMP cannot change the seed's start (end) velocity and
-  /// on a cost that leaves it free it stalls at the best path with the seed's end velocities
-  /// (from a sine-bent seed, a parabola keeping ~80 % of the bend). `free_velocity` holds only
-  /// the position and lets the rollouts change the end velocity: use it when the cost, not the
-  /// seed, should decide the end velocities. The default stays the original's: the default
-  /// (minimum-jerk) seed already starts and ends at rest, as people do, and a re-planned start
-  /// keeps the velocity of the motion so far.
+  /// (and a fixed end). `at_rest`: the noise vanishes with its velocity there, so the seed's end
+  /// velocities are kept (the default seed starts and ends at rest, as people do).
+  /// `free_velocity` holds only the position: use it when the cost should decide the velocities.
   HeldEnd held_end = HeldEnd::at_rest;
-  /// Goal set only: the free end rests (EndCondition::free_at_rest) instead of continuing into
-  /// free_end_ratio's extra variables. With the original's free end, rollouts and updates move the
-  /// end with a slope, and the goal-set projection pulls it back: the predicted palm then arrives
-  /// at the goal still moving (median 0.23 m/s over the last 0.05 s on the 58/15 T-RO split,
-  /// against 0.08 m/s for the recordings).
-  bool end_at_rest = false;
-  /// Metric of the joint-limit projection. true (the default): the sampling metric Σ⁻¹ itself,
-  /// in which the free end moves freely. false: the original's control-cost block without the
-  /// free variables (reference §4.1), which treats the end as resting beyond it. Its nearest
-  /// feasible point overshoots: to pull an end 0.2 rad past a bound back, it bulges the interior by
-  /// 1.86 rad (joint_limit_projection_test). With reused rollouts the plan then drifts away from
-  /// every good rollout (docs/benchmarks.md). On the 58/15 T-RO split (3 runs) the original's
-  /// metric costs ioc 1.7 task and 3.4 joint DTW points.
+  /// Metric of the joint-limit projection: the sampling metric Σ⁻¹ (true), in which the free end
+  /// moves freely, or the fixed-end control-cost block (false), whose nearest feasible point
+  /// bulges the interior to pull an end back.
   bool limits_in_sampling_metric = true;
   /// Weight rollouts by cost-to-go Σ_{j≥i} c_j (STOMP/PI²) rather than by the waypoint's cost.
   bool use_cost_to_go = true;
@@ -87,32 +74,30 @@ struct StompOptions {
   /// last convergence_window iterations; tolerance 0 runs all iterations.
   int convergence_window = 10;
   double convergence_tolerance = 1e-4;
-  /// Final palm error above which the plan is reported as goal_not_reached (m; original 0.01).
+  /// Final palm error above which the plan is reported as goal_not_reached (m).
   double goal_tolerance = 0.01;
   /// DoFs that get noise (all 23 as in the paper; arm_dofs() holds pelvis, offsets and lengths).
   DofMask planned = all_dofs();
   /// Refuse a start the cost reports colliding (TrajectoryCost::in_collision). Off by default:
-  /// recorded starts often touch the table (4 of the first 8 training starts penetrate it by
-  /// 1–28 mm with the arm spheres), and STOMP still plans from them.
+  /// recorded starts often touch the table, and STOMP still plans from them.
   bool check_start_collision = false;
   GoalSetOptions goal_set_options;
   JointLimitProjectionOptions limit_options;
   /// IK of the seed. If it does not reach the goal with its DoFs (the pelvis held, as DESIGN.md
-  /// says), it is retried with the pelvis translations free as well: people lean toward far
-  /// targets (5 of the 73 T-RO training goals need it).
+  /// says), it is retried with the pelvis translations free as well when ik_pelvis_fallback is
+  /// set: people lean toward far targets.
   IkOptions ik;
   bool ik_pelvis_fallback = true;
-  /// Timing of the seed's straight line in configuration space. `minimum_jerk` (the default)
-  /// spaces the waypoints by s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, so the seed starts and ends at rest with a
-  /// bell-shaped speed, as people reach; `uniform` is the original's constant-speed line, whose
-  /// speed jumps at both ends. STOMP keeps most of its seed's timing (on the 58/15 T-RO split the
-  /// uniform seed leaves the predictions 27 % less smooth than the recordings by spectral arc
-  /// length, the minimum-jerk one within 3 %; docs/results.md).
+  /// Timing of the seed's straight line in configuration space: minimum-jerk spacing
+  /// s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (starts and ends at rest, bell-shaped speed, as people reach) or
+  /// uniform (constant speed, which jumps at both ends).
   SeedTiming seed_timing = SeedTiming::minimum_jerk;
-  int num_threads = 0;     ///< 0 = all hardware threads
-  std::uint64_t seed = 0;  ///< echoed in the result
+  int num_threads = 0;  ///< 0 = all hardware threads; results do not depend on it
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// The 2016 code's behaviour: uniform seed timing, joint limits in the fixed-end metric.
+  static StompOptions original_2016();
+  static const OptionTable<StompOptions>& fields();
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 
@@ -128,9 +113,9 @@ struct StompProblem {
   /// kNumDof × H configurations executed before the start (re-planning buffer of 7), carried for
   /// the caller's cost (FeatureContext::history); STOMP itself does not read it.
   Matrix history;
-  /// Per-plan overrides of StompOptions::seed and max_iterations (re-planning derives one seed
-  /// per plan and may run fewer iterations on warm-started plans).
-  std::optional<std::uint64_t> seed;
+  /// Seed of the plan's random streams (echoed in the result).
+  std::uint64_t seed = 0;
+  /// Override of StompOptions::max_iterations (warm-started re-plans may run fewer).
   std::optional<int> max_iterations;
 };
 

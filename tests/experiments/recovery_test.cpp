@@ -1,7 +1,7 @@
 // Ground-truth recovery on a few real T-RO reaches: reaches planned with known weights are learned
 // back by Goalset-PIIRL. Fails if sampling or learning is broken.
 
-#include "reachcast/learning/recovery.hpp"
+#include "reachcast/experiments/recovery.hpp"
 
 #include "reachcast/pipeline.hpp"
 

@@ -1,4 +1,4 @@
-#include "reachcast/learning/recovery.hpp"
+#include "reachcast/experiments/recovery.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,7 +12,9 @@
 #include "reachcast/evaluation/dtw.hpp"
 #include "reachcast/evaluation/motion_samples.hpp"
 #include "reachcast/learning/demonstration.hpp"
+#include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
+#include "reachcast/planning/feature_cost.hpp"
 
 namespace reachcast {
 
@@ -230,7 +232,7 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
   for (std::size_t p = 0; p < count; ++p) {
     reaches.push_back(
         recorded_reach(model, pairs[p].active, &pairs[p].partner, scene, training_limits));
-    limits = limits_including(limits, reaches.back().start, 0.01);
+    limits = limits_including(limits, reaches.back().request.start, 0.01);
   }
 
   const auto feature_set = std::make_shared<const FeatureSet>();
@@ -243,8 +245,8 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
     const auto t1 = Clock::now();
     std::vector<Demonstration> recorded;
     for (std::size_t p = 0; p < count; ++p) {
-      auto d = make_demonstrations(reaches[p].recorded, &reaches[p].partner, model, scene,
-                                   DemonstrationOptions{}, int(p));
+      auto d = make_demonstrations(reaches[p].recorded, reaches[p].request.partner.get(), model,
+                                   scene, DemonstrationOptions{}, int(p));
       recorded.push_back(std::move(d.front()));
     }
     FeatureData phis;
@@ -293,45 +295,48 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
   }();
   ReplanOptions single;
   single.replan = false;
-  const auto cost_of = [&](const Vector& effective, const char* method) {
-    CostSpec cost;
-    cost.method = method;
-    cost.features = feature_set;
-    cost.weights = effective;
-    cost.options.obstacle_weight = options.obstacle_weight;
-    cost.options.control_weight = 0.0;
-    return cost;
+  const auto cost_of = [&](const Vector& effective) {
+    FeatureCostOptions o;
+    o.obstacle_weight = options.obstacle_weight;
+    o.control_weight = 0.0;
+    return FeatureCostFactory(feature_set, effective, o);
+  };
+  // One plan of a reach within the limits containing every start.
+  const auto plan = [&](const RecordedReach& reach, const CostFactory& costs, std::uint64_t seed) {
+    PredictionRequest request = reach.request;
+    request.limits = limits;
+    request.seed = seed;
+    return predict_motion(stomp, request, costs, single);
   };
 
   // 2. Synthetic demonstrations: one plan under the true cost per recorded reach.
   const auto t2 = Clock::now();
-  const CostSpec true_cost = cost_of(true_effective, "true");
+  const FeatureCostFactory true_cost = cost_of(true_effective);
   std::vector<RecordedReach> synthetic;
   std::vector<Demonstration> demos;
   for (std::size_t p = 0; p < count; ++p) {
     const RecordedReach& reach = reaches[p];
-    const ReplanResult planned = predict_reach(stomp, reach, true_cost, limits, scene, single,
-                                               derived_seed(options.seed, kDemonstrationPlan, p));
+    const ReplanResult planned =
+        plan(reach, true_cost, derived_seed(options.seed, kDemonstrationPlan, p));
+    const std::string& name = reach.request.name;
     if (planned.status == ReplanStatus::plan_failed) {
-      result.warnings.push_back(reach.name + ": true-cost plan failed (" + planned.message +
+      result.warnings.push_back(name + ": true-cost plan failed (" + planned.message +
                                 "); motion left out");
       continue;
     }
     RecoveryMotion motion;
-    motion.name = reach.name;
+    motion.name = name;
     motion.demonstration = planned.status;
     motion.goal_error = planned.goal_error;
     result.motions.push_back(motion);
 
     RecordedReach s = reach;
-    s.recorded = as_motion(planned.executed, reach.name + " (synthetic)");
-    KinematicsData fk;
+    s.recorded = as_motion(planned.executed, name + " (synthetic)");
     const Configuration end = planned.executed.positions.rightCols<1>();
-    forward_kinematics(model, end, &fk);
-    s.goal = fk.point(Point::palm);
-    if (scene && !scene->empty()) s.goal_obstacle = scene->nearest_obstacle(s.goal);
-    auto d = make_demonstrations(s.recorded, &s.partner, model, scene, DemonstrationOptions{},
-                                 int(demos.size()));
+    s.request.goal = palm_point(model, end);
+    if (scene && !scene->empty()) s.request.goal_obstacle = scene->nearest_obstacle(s.request.goal);
+    auto d = make_demonstrations(s.recorded, s.request.partner.get(), model, scene,
+                                 DemonstrationOptions{}, int(demos.size()));
     demos.push_back(std::move(d.front()));
     synthetic.push_back(std::move(s));
   }
@@ -436,12 +441,11 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
     }
     return effective;
   };
-  const CostSpec learned_cost = cost_of(effective_of(result.learned_weights), "learned");
-  const CostSpec uniform_cost = cost_of(effective_of(result.uniform_weights), "uniform");
+  const FeatureCostFactory learned_cost = cost_of(effective_of(result.learned_weights));
+  const FeatureCostFactory uniform_cost = cost_of(effective_of(result.uniform_weights));
   const auto score = [&](const RecordedReach& reach, const MotionSamples& demo,
-                         const CostSpec& cost, Stage stage, std::size_t m) {
-    const ReplanResult predicted = predict_reach(stomp, reach, cost, limits, scene, single,
-                                                 derived_seed(options.seed, stage, m));
+                         const CostFactory& cost, Stage stage, std::size_t m) {
+    const ReplanResult predicted = plan(reach, cost, derived_seed(options.seed, stage, m));
     const MotionSamples samples = sample_motion(model, predicted.executed);
     RecoveryScore s;
     s.dtw_task = dtw_task_space(demo, samples);
