@@ -4,6 +4,7 @@ project(reachcast VERSION 0.1.0 LANGUAGES CXX)
 option(REACHCAST_BUILD_TESTS "Build the test suite" ON)
 option(REACHCAST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(REACHCAST_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(REACHCAST_BUILD_VIEWER "Bundle the browser viewer (needs node and viewer/node_modules)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -89,6 +90,7 @@ add_library(reachcast
   src/experiments/report.cpp
   src/experiments/selection.cpp
   src/experiments/svg.cpp
+  src/experiments/viewer_page.cpp
 )
 add_library(reachcast::reachcast ALIAS reachcast)
 target_compile_features(reachcast PUBLIC cxx_std_20)
@@ -105,6 +107,32 @@ target_compile_definitions(reachcast PRIVATE
 find_package(Threads REQUIRED)
 target_link_libraries(reachcast PUBLIC Threads::Threads)
 
+# The browser viewer: three.js and viewer/src bundled by esbuild into a generated source, so the
+# library carries the page. Without the npm packages the rest builds and `reachcast view` refuses.
+find_program(REACHCAST_NODE node)
+set(viewer_dir ${PROJECT_SOURCE_DIR}/viewer)
+if(REACHCAST_BUILD_VIEWER AND REACHCAST_NODE AND EXISTS ${viewer_dir}/node_modules/three/package.json
+   AND EXISTS ${viewer_dir}/node_modules/esbuild/package.json)
+  set(viewer_cpp ${PROJECT_BINARY_DIR}/generated/viewer_bundle.cpp)
+  add_custom_command(OUTPUT ${viewer_cpp}
+    COMMAND ${REACHCAST_NODE} ${viewer_dir}/build.mjs ${viewer_cpp}
+    DEPENDS ${viewer_dir}/build.mjs ${viewer_dir}/src/main.js ${viewer_dir}/src/page.html
+      ${viewer_dir}/package-lock.json
+    COMMENT "Bundling the browser viewer (three.js, esbuild)" VERBATIM)
+  target_sources(reachcast PRIVATE ${viewer_cpp})
+  set_source_files_properties(${viewer_cpp} PROPERTIES
+    INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}/src)
+  set_source_files_properties(src/experiments/viewer_page.cpp PROPERTIES
+    COMPILE_DEFINITIONS REACHCAST_HAVE_VIEWER INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}/src)
+  set(REACHCAST_VIEWER ON)
+  message(STATUS "reachcast: browser viewer bundled (three.js from viewer/node_modules)")
+else()
+  set(REACHCAST_VIEWER OFF)
+  message(WARNING "reachcast: building without the browser viewer (node or viewer/node_modules "
+    "missing, or REACHCAST_BUILD_VIEWER=OFF); `reachcast view` will refuse. "
+    "Run scripts/install-deps.sh and configure again to include it.")
+endif()
+
 add_executable(reachcast_cli
   apps/reachcast/main.cpp
   apps/reachcast/cmd_recordings.cpp
@@ -112,7 +140,8 @@ add_executable(reachcast_cli
   apps/reachcast/cmd_predict.cpp
   apps/reachcast/cmd_learn.cpp
   apps/reachcast/cmd_recovery.cpp
-  apps/reachcast/cmd_experiment.cpp)
+  apps/reachcast/cmd_experiment.cpp
+  apps/reachcast/cmd_view.cpp)
 set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
 target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
 target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)

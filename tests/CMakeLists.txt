@@ -64,3 +64,9 @@ reachcast_test(baselines/gmm_gmr_test)
 # experiments
 reachcast_test(experiments/selection_test)
 reachcast_test(experiments/experiment_test)
+reachcast_test(experiments/viewer_page_test)
+# The viewer page in headless Chromium; skipped (77) without node, playwright-core or chromium.
+add_test(NAME Viewer.BrowserPage
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.sh $<TARGET_FILE:reachcast_cli>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer-screenshot.png)
+set_tests_properties(Viewer.BrowserPage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

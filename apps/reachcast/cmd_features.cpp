@@ -5,9 +5,11 @@
 #include <map>
 
 #include "commands.hpp"
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/evaluation/statistics.hpp"
 #include "reachcast/experiments/experiment.hpp"
+#include "reachcast/experiments/viewer_page.hpp"
 #include "reachcast/features/feature_set.hpp"
 #include "reachcast/io/csv.hpp"
 #include "reachcast/io/recording.hpp"
@@ -164,6 +166,16 @@ void add_demo(CLI::App& app) {
               << result.rows.size() << " predictions (" << result.failed_rows << " not ok) in "
               << std::setprecision(1) << result.seconds
               << " s; report: " << (fs::path(args->output) / "report.md").string() << "\n";
+    if (!viewer_available()) {
+      std::cout << "viewer: not built (run scripts/install-deps.sh, then build again)\n";
+      return;
+    }
+    const std::string page = (fs::path(args->output) / "viewer.html").string();
+    const auto episodes = experiment_episodes(model, input, result, args->output,
+                                              {"ioc-noreplan", "ioc-replan", "min-jerk-noreplan"});
+    write_file_atomically(page, viewer_page("reachcast demo", input.scene, episodes));
+    std::cout << "viewer: " << page << " (recorded, ioc and min-jerk of the " << episodes.size()
+              << " test motions; open it in a browser)\n";
   });
 }
 

@@ -30,6 +30,7 @@ void add_predict(CLI::App& app);
 void add_learn(CLI::App& app);
 void add_recovery(CLI::App& app);
 void add_experiment(CLI::App& app);
+void add_view(CLI::App& app);
 
 /// Reads the pairs of two folders (paired by frame-range prefix) into `loaded` and returns the
 /// joint limits: from `limits_path` if given, else derived from the predicted person's recordings

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   reachcast::cli::add_learn(app);
   reachcast::cli::add_recovery(app);
   reachcast::cli::add_experiment(app);
+  reachcast::cli::add_view(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -21,6 +21,7 @@
 #include "reachcast/core/random.hpp"
 #include "reachcast/experiments/report.hpp"
 #include "reachcast/experiments/selection.hpp"
+#include "reachcast/experiments/viewer_page.hpp"
 #include "reachcast/learning/learn.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
@@ -581,7 +582,8 @@ ExperimentResult run_experiment(const ExperimentInput& input,
     write_file_atomically((out / file).string(), palm_paths_svg(plot));
     context.plots.push_back(file);
   }
-  write_file_atomically((out / "report.md").string(), report_markdown(context, result));
+  const std::string viewer = write_experiment_viewer_pages(model, input, result, out_dir);
+  write_file_atomically((out / "report.md").string(), report_markdown(context, result) + viewer);
   say("wrote " + out_dir + " (" + std::to_string(result.rows.size()) + " rows, " +
       clock_text(result.seconds) + ")");
   return result;

@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "reachcast/experiments/viewer_page.hpp"
 #include "reachcast/io/recording.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
@@ -68,7 +69,7 @@ void expect_one_line_error(const CliRun& r, const std::string& mentions) {
 
 TEST(Cli, HelpForEverySubcommand) {
   for (const char* sub :
-       {"", "inspect", "joints", "limits", "features", "demo", "predict", "learn"}) {
+       {"", "inspect", "joints", "limits", "features", "demo", "predict", "learn", "view"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_THAT(r.out, HasSubstr("Usage")) << sub;
@@ -140,12 +141,54 @@ TEST(Cli, DemoLearnsPredictsAndReportsOnEmbeddedData) {
     EXPECT_THAT(r.out, HasSubstr(method));
   }
   EXPECT_TRUE(fs::exists(out / "report.md"));
+  if (viewer_available()) {
+    EXPECT_THAT(r.out, HasSubstr("viewer: " + (out / "viewer.html").string()));
+    EXPECT_GT(fs::file_size(out / "viewer.html"), 0u);
+  } else {
+    EXPECT_THAT(r.out, HasSubstr("viewer: not built"));
+  }
   std::ifstream scores(out / "scores.csv");
   std::string header;
   std::getline(scores, header);
   EXPECT_EQ(header.rfind("method,replan,motion,run,dtw_task,dtw_joints,sal_task,sal_joints", 0),
             0u);
   fs::remove_all(out);
+}
+
+// view: one self-contained page, or one line and exit code 2 for bad input and for a build
+// without the viewer.
+TEST(Cli, ViewWritesOnePageOrRefusesInOneLine) {
+  const fs::path data = fs::path(REACHCAST_SOURCE_DIR) / "data" / "tro2016";
+  const fs::path active = data / "human_one" / "[0282-0414]_human1_.csv";
+  const fs::path partner = data / "human_two" / "[0282-0414]_human2_.csv";
+  const fs::path other = data / "human_two" / "[0433-0586]_human2_.csv";
+  const fs::path dir = fs::temp_directory_path() / ("reachcast_view_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path page = dir / "view.html";
+  const std::string args = "view --recording " + quote(active) + " --partner " + quote(partner) +
+                           " --scene " + quote(data / "scene.json") + " --prediction " +
+                           quote(active) + " -o " + quote(page);
+  const CliRun r = run(args);
+  if (!viewer_available()) {
+    expect_one_line_error(r, "built without the browser viewer");
+    fs::remove_all(dir);
+    return;
+  }
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr(page.string()));
+  std::ifstream in(page);
+  const std::string html(std::istreambuf_iterator<char>(in), {});
+  EXPECT_THAT(html, HasSubstr("reachcast-data"));
+  EXPECT_EQ(html.rfind("</html>"), html.size() - 8);
+
+  const std::string base = "view --recording " + quote(active) + " -o " + quote(dir / "x.html");
+  expect_one_line_error(run(base + " --partner " + quote(other)), "[0433-0586]_human2_.csv");
+  expect_one_line_error(run(base + " --partner " + quote(dir / "missing.csv")), "missing.csv");
+  expect_one_line_error(run(base + " --prediction " + quote(dir / "none.csv")), "none.csv");
+  const fs::path scene = write_temp("bad_scene.json", R"({"obstacles": [{"name": "a"}]})");
+  expect_one_line_error(run(base + " --scene " + quote(scene)), "bad_scene.json");
+  EXPECT_FALSE(fs::exists(dir / "x.html"));
+  fs::remove_all(dir);
 }
 
 // Issue "Goal Set STOMP": a prediction ends within 1 cm of the recorded final palm, respects the

@@ -15,11 +15,13 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "reachcast/baselines/gmm_gmr.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/experiments/report.hpp"
 #include "reachcast/experiments/selection.hpp"
+#include "reachcast/experiments/viewer_page.hpp"
 #include "support/data.hpp"
 
 namespace reachcast {
@@ -199,6 +201,28 @@ TEST(Experiment, GeneralizationEndToEnd) {
   EXPECT_THAT(report, HasSubstr("seed: 7"));
   EXPECT_THAT(report, HasSubstr("without a partner file"));
   EXPECT_THAT(report, HasSubstr("plots/dtw_task.svg"));
+  // One viewer page per test motion, linked relative to the report, holding the recording, the
+  // partner and every condition's run-0 prediction.
+  if (viewer_available()) {
+    for (const auto& name : f.test_names) {
+      std::string file = "viewer/" + name + ".html";
+      file.erase(
+          std::remove_if(file.begin(), file.end(), [](char c) { return c == '[' || c == ']'; }),
+          file.end());
+      EXPECT_THAT(report, HasSubstr("](" + file + ")"));
+      const std::string page = slurp(f.out / file);
+      const std::string open = R"(id="reachcast-data">)";
+      const auto start = page.find(open) + open.size();
+      const auto data =
+          nlohmann::json::parse(page.substr(start, page.find("</script>", start) - start));
+      size_t expected_bodies = name == f.test_names[0] ? 2 : 1;  // the second has no partner
+      for (const auto& r : rows) expected_bodies += r.motion == name && r.run == 0;
+      EXPECT_EQ(data["episodes"][0]["bodies"].size(), expected_bodies) << name;
+      EXPECT_EQ(data["episodes"][0]["name"], name);
+    }
+  } else {
+    EXPECT_THAT(report, HasSubstr("built without the browser viewer"));
+  }
   ASSERT_EQ(result.accuracy.size(), 2u);
   EXPECT_EQ(result.accuracy[0].total, 2);
   EXPECT_EQ(result.accuracy[1].total, 1);

@@ -1,0 +1,269 @@
+#include "reachcast/experiments/viewer_page.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "reachcast/core/atomic_file.hpp"
+#include "reachcast/core/error.hpp"
+#include "reachcast/experiments/methods.hpp"
+#include "reachcast/model/kinematics.hpp"
+
+#ifdef REACHCAST_HAVE_VIEWER
+#include "experiments/detail/viewer_bundle.hpp"
+#endif
+
+namespace reachcast {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+/// Rounds to a multiple of `step`, so that the page holds short numbers.
+double rounded(double value, double step) { return std::round(value / step) * step; }
+
+void check_body(const ViewerBody& body, const std::string& where) {
+  const Index frames = Index(body.time.size());
+  const Index num_points = Index(body.point_names.size());
+  check_input(frames >= 1, where, ": no frame, expected at least one");
+  for (Index f = 0; f < frames; ++f) {
+    check_input(std::isfinite(body.time[size_t(f)]) &&
+                    (f == 0 || body.time[size_t(f)] > body.time[size_t(f - 1)]),
+                where, ": time[", f, "] = ", body.time[size_t(f)],
+                ", expected finite times increasing from frame to frame");
+  }
+  check_input(
+      num_points >= 1 && body.points.rows() == 3 * num_points && body.points.cols() == frames,
+      where, ": points are ", body.points.rows(), " x ", body.points.cols(), ", expected ",
+      3 * num_points, " x ", frames, " (3 rows per named point, one column per frame)");
+  check_input(body.points.allFinite(), where, ": a point is not finite");
+  for (const auto& link : body.links) {
+    check_input(link.a >= 0 && link.a < num_points && link.b >= 0 && link.b < num_points, where,
+                ": link ", link.name, " joins points ", link.a, " and ", link.b,
+                ", expected indices below ", num_points);
+    check_input(std::isfinite(link.radius) && link.radius > 0, where, ": link ", link.name,
+                " has radius ", link.radius, ", expected a positive number of metres");
+  }
+  check_input(body.path_point >= -1 && body.path_point < num_points, where, ": path point ",
+              body.path_point, ", expected -1 or an index below ", num_points);
+}
+
+json body_json(const ViewerBody& body) {
+  json time = json::array(), positions = json::array(), links = json::array();
+  for (double t : body.time) time.push_back(rounded(t, 1e-5));
+  for (Index f = 0; f < body.points.cols(); ++f) {
+    for (Index r = 0; r < body.points.rows(); ++r)
+      positions.push_back(rounded(body.points(r, f), 1e-4));
+  }
+  for (const auto& link : body.links) {
+    links.push_back({{"name", link.name}, {"a", link.a}, {"b", link.b}, {"radius", link.radius}});
+  }
+  return {{"label", body.label}, {"role", to_string(body.role)}, {"visible", body.visible},
+          {"time", time},        {"points", body.point_names},   {"positions", positions},
+          {"links", links},      {"path", body.path_point}};
+}
+
+json obstacle_json(const Obstacle& o) {
+  json rotation = json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) rotation.push_back(o.rotation(r, c));
+  }
+  return {{"name", o.name},
+          {"shape", to_string(o.shape)},
+          {"size", {o.size.x(), o.size.y(), o.size.z()}},
+          {"radius", o.radius},
+          {"length", o.length},
+          {"position", {o.position.x(), o.position.y(), o.position.z()}},
+          {"rotation", rotation}};
+}
+
+/// JSON inside an HTML <script> element: every '<' escaped, so no "</script" or "<!--" occurs.
+std::string script_safe(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    if (c == '<') {
+      out += "\\u003c";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+/// A motion name as a file name: letters, digits, '-', '_' and '.' only.
+std::string file_safe(const std::string& name) {
+  std::string out;
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') out += c;
+  }
+  return out.empty() ? std::string("motion") : out;
+}
+
+}  // namespace
+
+bool viewer_available() {
+#ifdef REACHCAST_HAVE_VIEWER
+  return true;
+#else
+  return false;
+#endif
+}
+
+const char* to_string(ViewerRole role) {
+  switch (role) {
+    case ViewerRole::recorded:
+      return "recorded";
+    case ViewerRole::partner:
+      return "partner";
+    case ViewerRole::predicted:
+      return "predicted";
+  }
+  return "recorded";
+}
+
+ViewerBody model_body(const HumanModel& model,
+                      const Recording& motion,
+                      const std::string& label,
+                      ViewerRole role) {
+  ViewerBody body;
+  body.label = label;
+  body.role = role;
+  body.time = motion.time;
+  body.point_names = {"pelvis_low", "pelvis_high", "torso", "torso_top", "head",
+                      "shoulder",   "elbow",       "wrist", "palm"};
+  body.links = {{"pelvis", 0, 1, 0},    {"torso", 2, 3, 0},   {"head", 4, 4, 0},
+                {"upper_arm", 5, 6, 0}, {"forearm", 6, 7, 0}, {"hand", 7, 8, 0}};
+  const PartnerPart parts[] = {PartnerPart::pelvis,    PartnerPart::torso,   PartnerPart::head,
+                               PartnerPart::upper_arm, PartnerPart::forearm, PartnerPart::hand};
+  body.path_point = 8;
+  body.points.resize(3 * Index(body.point_names.size()), motion.num_frames());
+  KinematicsData fk;
+  for (Index f = 0; f < motion.num_frames(); ++f) {
+    forward_kinematics(model, motion.positions.col(f), &fk);
+    const PartnerBody capsules = partner_body(model, fk);
+    for (size_t k = 0; k < body.links.size(); ++k) {
+      const Capsule& c = capsules[size_t(parts[k])];
+      body.links[k].radius = c.radius;
+      body.points.block<3, 1>(3 * body.links[k].a, f) = c.a;
+      body.points.block<3, 1>(3 * body.links[k].b, f) = c.b;
+    }
+  }
+  return body;
+}
+
+ViewerEpisode recorded_episode(const HumanModel& model,
+                               const std::string& name,
+                               const Recording& recording,
+                               const Recording* partner,
+                               const std::vector<Recording>& predictions,
+                               const std::vector<std::string>& labels) {
+  check_argument(predictions.size() == labels.size(), "recorded_episode: ", predictions.size(),
+                 " predictions but ", labels.size(), " labels");
+  ViewerEpisode episode;
+  episode.name = name;
+  episode.bodies.push_back(model_body(model, recording, "recorded", ViewerRole::recorded));
+  if (partner != nullptr) {
+    check_input(partner->num_frames() == recording.num_frames(), partner->path, ": ",
+                partner->num_frames(), " frames, but the recording ", recording.path, " has ",
+                recording.num_frames(), "; expected the partner's recording of the same window");
+    episode.bodies.push_back(model_body(model, *partner, "partner", ViewerRole::partner));
+  }
+  for (size_t k = 0; k < predictions.size(); ++k) {
+    episode.bodies.push_back(model_body(model, predictions[k], labels[k], ViewerRole::predicted));
+  }
+  return episode;
+}
+
+std::string viewer_page(const std::string& title,
+                        const Scene& scene,
+                        const std::vector<ViewerEpisode>& episodes) {
+  check_input(viewer_available(),
+              "view: this reachcast was built without the browser viewer (its npm packages were "
+              "missing): run scripts/install-deps.sh, then build again");
+  check_input(!episodes.empty(), "view: no motion to show, expected at least one episode");
+  json data = {{"format", "reachcast-viewer-1"}, {"title", title}};
+  data["obstacles"] = json::array();
+  for (const auto& o : scene.obstacles()) data["obstacles"].push_back(obstacle_json(o));
+  data["episodes"] = json::array();
+  for (const auto& episode : episodes) {
+    json bodies = json::array();
+    for (const auto& body : episode.bodies) {
+      check_body(body, episode.name + ": " + body.label);
+      bodies.push_back(body_json(body));
+    }
+    check_input(!bodies.empty(), "view: episode ", episode.name, " has no motion");
+    data["episodes"].push_back({{"name", episode.name}, {"bodies", bodies}});
+  }
+#ifdef REACHCAST_HAVE_VIEWER
+  return detail::viewer_page_head() + script_safe(data.dump()) + detail::viewer_page_tail();
+#else
+  return {};
+#endif
+}
+
+std::vector<ViewerEpisode> experiment_episodes(const HumanModel& model,
+                                               const ExperimentInput& input,
+                                               const ExperimentResult& result,
+                                               const std::string& out_dir,
+                                               const std::vector<std::string>& conditions) {
+  std::vector<ViewerEpisode> episodes;
+  for (const auto& test : input.test) {
+    std::vector<Recording> predictions;
+    std::vector<std::string> labels;
+    for (const auto& row : result.rows) {
+      const std::string condition = condition_name(row.method, row.replan);
+      const bool wanted = conditions.empty() || std::find(conditions.begin(), conditions.end(),
+                                                          condition) != conditions.end();
+      if (row.motion != test.name || row.run != 0 || !wanted) continue;
+      const fs::path file =
+          fs::path(out_dir) / "predictions" / condition / (test.name + "-run0.csv");
+      if (!fs::exists(file)) continue;  // a non-finite prediction is scored but not written
+      predictions.push_back(read_configuration_csv(file.string()));
+      labels.push_back(condition);
+    }
+    episodes.push_back(recorded_episode(model, test.name, test.active,
+                                        test.has_partner ? &test.partner : nullptr, predictions,
+                                        labels));
+  }
+  return episodes;
+}
+
+std::string write_experiment_viewer_pages(const HumanModel& model,
+                                          const ExperimentInput& input,
+                                          const ExperimentResult& result,
+                                          const std::string& out_dir) {
+  std::string section = "\n## Viewer\n\n";
+  if (!viewer_available()) {
+    return section +
+           "No viewer pages: this reachcast was built without the browser viewer (run "
+           "scripts/install-deps.sh, then build again).\n";
+  }
+  section +=
+      "One page per test motion (open in a browser, nothing is fetched): the recording, the "
+      "partner, the scene and every condition's run-0 prediction; ioc and min-jerk are shown "
+      "when it opens, the legend toggles the others.\n\n";
+  // Pages of an earlier run into the same folder would be mistaken for this one's.
+  fs::remove_all(fs::path(out_dir) / "viewer");
+  const auto episodes = experiment_episodes(model, input, result, out_dir);
+  for (const auto& episode : episodes) {
+    // The ioc and min-jerk conditions open shown, the others hidden, to keep the first view
+    // legible.
+    ViewerEpisode shown = episode;
+    for (auto& body : shown.bodies) {
+      if (body.role == ViewerRole::predicted) {
+        body.visible = body.label.rfind("ioc-", 0) == 0 || body.label.rfind("min-jerk-", 0) == 0;
+      }
+    }
+    const std::string file = "viewer/" + file_safe(episode.name) + ".html";
+    write_file_atomically((fs::path(out_dir) / file).string(),
+                          viewer_page(input.protocol + " experiment", input.scene, {shown}));
+    section += "- [" + episode.name + "](" + file + ")\n";
+  }
+  return section;
+}
+
+}  // namespace reachcast
