@@ -167,7 +167,8 @@ void add_demo(CLI::App& app) {
               << std::setprecision(1) << result.seconds
               << " s; report: " << (fs::path(args->output) / "report.md").string() << "\n";
     if (!viewer_available()) {
-      std::cout << "viewer: not built (run scripts/install-deps.sh, then build again)\n";
+      std::cout
+          << "viewer: not built (run scripts/install-deps.sh, then configure and build again)\n";
       return;
     }
     const std::string page = (fs::path(args->output) / "viewer.html").string();

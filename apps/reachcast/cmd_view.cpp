@@ -51,9 +51,7 @@ void add_view(CLI::App& app) {
   cmd->add_option("--title", args->title, "Title of the page (default: the recording's name)");
   cmd->add_option("-o,--output", args->output, "HTML page to write")->required();
   cmd->callback([args] {
-    check_input(viewer_available(),
-                "view: this reachcast was built without the browser viewer (its npm packages were "
-                "missing): run scripts/install-deps.sh, then build again");
+    require_viewer();
     const HumanModel model = HumanModel::load_default();
     const Recording recording = read_configuration_csv(args->recording);
     Recording partner;

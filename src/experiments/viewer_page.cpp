@@ -113,6 +113,13 @@ bool viewer_available() {
 #endif
 }
 
+void require_viewer() {
+  check_input(viewer_available(),
+              "view: this reachcast was built without the browser viewer (its npm packages were "
+              "missing, or REACHCAST_BUILD_VIEWER was OFF): run scripts/install-deps.sh, then "
+              "configure and build again");
+}
+
 const char* to_string(ViewerRole role) {
   switch (role) {
     case ViewerRole::recorded:
@@ -181,9 +188,7 @@ ViewerEpisode recorded_episode(const HumanModel& model,
 std::string viewer_page(const std::string& title,
                         const Scene& scene,
                         const std::vector<ViewerEpisode>& episodes) {
-  check_input(viewer_available(),
-              "view: this reachcast was built without the browser viewer (its npm packages were "
-              "missing): run scripts/install-deps.sh, then build again");
+  require_viewer();
   check_input(!episodes.empty(), "view: no motion to show, expected at least one episode");
   json data = {{"format", "reachcast-viewer-1"}, {"title", title}};
   data["obstacles"] = json::array();
@@ -240,7 +245,7 @@ std::string write_experiment_viewer_pages(const HumanModel& model,
   if (!viewer_available()) {
     return section +
            "No viewer pages: this reachcast was built without the browser viewer (run "
-           "scripts/install-deps.sh, then build again).\n";
+           "scripts/install-deps.sh, then configure and build again).\n";
   }
   section +=
       "One page per test motion (open in a browser, nothing is fetched): the recording, the "

@@ -33,6 +33,7 @@ const kPartnerColour = '#d9822b';
 const kPredictionColours = ['#2e9e44', '#c62828', '#7b3fb5', '#00838f', '#c2185b', '#8d8d1f',
   '#6d4c41', '#e6a700', '#455a64', '#5c6bc0', '#ef6c00', '#26a69a', '#8e24aa', '#9e9d24'];
 const kUp = new Vector3(0, 1, 0);
+const kTrunkLinks = new Set(['pelvis', 'torso', 'head']);
 
 const data = JSON.parse(document.getElementById('reachcast-data').textContent);
 const view = document.getElementById('view');
@@ -125,11 +126,15 @@ class BodyView {
     this.frames = body.time.length;
     this.numPoints = body.points.length;
     this.group = new Group();
+    // Predictions are ghosts over the recording; their trunk (pelvis, torso, head) fainter than
+    // their arm, so that several of them leave the recorded body readable.
     const ghost = body.role === 'predicted';
-    const material = new MeshStandardMaterial({
-      color: colour, roughness: 0.6, metalness: 0,
-      transparent: ghost, opacity: ghost ? 0.45 : 1, depthWrite: !ghost,
+    const material = (trunk) => new MeshStandardMaterial({
+      color: colour, roughness: 0.6, metalness: 0, transparent: ghost,
+      opacity: ghost ? (trunk ? 0.12 : 0.5) : 1, depthWrite: !ghost,
     });
+    const limbMaterial = material(false);
+    const trunkMaterial = material(true);
     const a = new Vector3();
     const b = new Vector3();
     this.links = body.links.map((link) => {
@@ -137,7 +142,9 @@ class BodyView {
       this.point(0, link.b, b);
       const ball = link.a === link.b;
       const length = ball ? 0 : Math.max(a.distanceTo(b), 1e-3);
-      const mesh = new Mesh(new CapsuleGeometry(link.radius, length, 6, 20), material);
+      const trunk = kTrunkLinks.has(link.name);
+      const mesh = new Mesh(new CapsuleGeometry(link.radius, length, 6, 20),
+        trunk ? trunkMaterial : limbMaterial);
       mesh.renderOrder = ghost ? 2 : 0;
       this.group.add(mesh);
       return { link, mesh, length, ball };
@@ -261,6 +268,11 @@ function frameCamera() {
       for (let i = 0; i < v.numPoints; ++i) corners.push(v.point(f, i, new Vector3()));
     }
   }
+  // Fitted into the part of the view right of the legend (resize() centres it there).
+  const free = freeWidth();
+  camera.clearViewOffset();
+  camera.aspect = free / Math.max(view.clientHeight, 1);
+  camera.updateProjectionMatrix();
   let distance = radius / Math.sin(((camera.fov / 2) * Math.PI) / 180);
   for (let iteration = 0; iteration < 6; ++iteration) {
     camera.position.copy(centre).addScaledVector(direction, distance);
@@ -277,7 +289,7 @@ function frameCamera() {
   controls.target.copy(centre);
   camera.near = distance / 50;
   camera.far = distance * 10;
-  camera.updateProjectionMatrix();
+  resize();
   controls.update();
 
   if (grid) scene.remove(grid);
@@ -364,9 +376,13 @@ function showEpisode(index) {
   episodeIndex = index;
   for (const v of bodies) v.dispose();
   episodeGroup.clear();
-  let predictions = 0;
-  bodies = data.episodes[index].bodies.map((body) => {
-    const v = new BodyView(body, colourOf(body, body.role === 'predicted' ? predictions++ : 0));
+  // Predictions shown at first get the first colours of the palette, the hidden ones the rest.
+  const episodeBodies = data.episodes[index].bodies;
+  const predicted = episodeBodies.filter((b) => b.role === 'predicted');
+  const order = [...predicted.filter((b) => b.visible !== false),
+    ...predicted.filter((b) => b.visible === false)];
+  bodies = episodeBodies.map((body) => {
+    const v = new BodyView(body, colourOf(body, order.indexOf(body)));
     episodeGroup.add(v.group);
     if (v.path) episodeGroup.add(v.path);
     return v;
@@ -397,11 +413,20 @@ function render() {
   renderer.render(scene, camera);
 }
 
+// Width of the view right of the legend, or the whole width when the legend takes most of it.
+function freeWidth() {
+  const width = Math.max(view.clientWidth, 1);
+  const covered = legend.offsetWidth + 20;
+  return covered < 0.45 * width ? width - covered : width;
+}
+
 function resize() {
   const width = Math.max(view.clientWidth, 1);
   const height = Math.max(view.clientHeight, 1);
   renderer.setSize(width, height, false);
   camera.aspect = width / height;
+  // Shifts the picture right by half the legend, so what was framed sits beside it.
+  camera.setViewOffset(width, height, -(width - freeWidth()) / 2, 0, width, height);
   camera.updateProjectionMatrix();
 }
 

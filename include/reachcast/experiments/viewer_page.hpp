@@ -20,6 +20,8 @@ namespace reachcast {
 
 /// True if this build bundled the viewer (its npm packages were installed at build time).
 bool viewer_available();
+/// @throws InputError saying how to get the viewer unless viewer_available().
+void require_viewer();
 
 /// What a motion is, for its colour and legend entry.
 enum class ViewerRole { recorded, partner, predicted };
