@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/experiments/experiment.hpp"
 #include "reachcast/experiments/report.hpp"
@@ -75,6 +76,13 @@ void add_demo(CLI::App& app) {
               << format_number(result.seconds)
               << " s; report: " << (std::filesystem::path(args->output) / "report.md").string()
               << "\n";
+    if (result.viewer.empty()) {
+      std::cout
+          << "viewer: not built (run scripts/install-deps.sh, then configure and build again)\n";
+    } else {
+      std::cout << "viewer: " << result.viewer
+                << " (recorded, ioc and min-jerk of the test motions; open it in a browser)\n";
+    }
   });
 }
 

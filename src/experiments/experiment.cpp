@@ -18,6 +18,7 @@
 #include "reachcast/core/random.hpp"
 #include "reachcast/experiments/report.hpp"
 #include "reachcast/experiments/selection.hpp"
+#include "reachcast/experiments/viewer_page.hpp"
 #include "reachcast/learning/learn.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
@@ -66,14 +67,6 @@ std::vector<fs::path> csv_files(const fs::path& dir) {
   }
   std::sort(files.begin(), files.end());
   return files;
-}
-
-std::string file_safe(const std::string& name) {
-  std::string out;
-  for (char c : name) {
-    if (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') out += c;
-  }
-  return out.empty() ? std::string("motion") : out;
 }
 
 /// Refuses an output folder that cannot be used, before any work.
@@ -218,6 +211,14 @@ struct TaskOutput {
 const ExperimentOptions& experiment_defaults() {
   static const ExperimentOptions defaults;
   return defaults;
+}
+
+std::string file_safe(const std::string& name) {
+  std::string out;
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') out += c;
+  }
+  return out.empty() ? std::string("motion") : out;
 }
 
 std::string condition_name(const std::string& method, bool replan) {
@@ -603,7 +604,8 @@ ExperimentResult run_experiment(const ExperimentInput& input,
     write_file_atomically((out / file).string(), palm_paths_svg(plot));
     report.plots.push_back(file);
   }
-  write_file_atomically((out / "report.md").string(), report_markdown(report, result));
+  const std::string viewer = write_experiment_viewer_pages(model, input, result, out_dir);
+  write_file_atomically((out / "report.md").string(), report_markdown(report, result) + viewer);
   say("wrote " + out_dir + " (" + std::to_string(result.rows.size()) + " rows, " +
       clock_text(result.seconds) + ")");
   return result;
@@ -756,7 +758,15 @@ ExperimentResult run_demo(const std::string& data_dir,
              std::to_string(input.test.size()) + " test reaches from " + root.string() +
              "; learning, predicting with ioc and the baselines, scoring (progress on stderr)");
   }
-  return run_experiment(input, model, o, out_dir);
+  ExperimentResult result = run_experiment(input, model, o, out_dir);
+  if (viewer_available()) {
+    const std::string page = (fs::path(out_dir) / "viewer.html").string();
+    const auto episodes = experiment_episodes(model, input, result, out_dir,
+                                              {"ioc-noreplan", "ioc-replan", "min-jerk-noreplan"});
+    write_file_atomically(page, viewer_page("reachcast demo", input.scene, episodes));
+    result.viewer = page;
+  }
+  return result;
 }
 
 }  // namespace reachcast

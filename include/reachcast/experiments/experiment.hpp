@@ -146,7 +146,11 @@ struct ExperimentResult {
   std::vector<std::string> learning;  ///< brief reports of the two weight sets
   int failed_rows = 0;                ///< rows whose status is not ok
   double seconds = 0.0;
+  std::string viewer;  ///< the demo's viewer page (run_demo), empty if not written
 };
+
+/// A motion name as a file name: letters, digits, '-', '_' and '.' only ("motion" if none).
+std::string file_safe(const std::string& name);
 
 /// Folder name of a condition: "<method>-replan" or "<method>-noreplan".
 std::string condition_name(const std::string& method, bool replan);
@@ -201,7 +205,8 @@ struct DemoOptions {
 /// The main job on a folder of pairs with scene.json (the embedded subset): every fourth pair is
 /// a test motion, the others train; a small generalisation experiment with every method (one
 /// run, 100 iterations, 30 per re-plan), written to `out_dir` (overwritten). `announce` receives
-/// one line saying what is about to run.
+/// one line saying what is about to run. With the viewer built it also writes OUT/viewer.html
+/// (recorded, ioc and min-jerk of every test motion) and names it in ExperimentResult::viewer.
 ExperimentResult run_demo(const std::string& data_dir,
                           const HumanModel& model,
                           const DemoOptions& options,
