@@ -92,6 +92,7 @@ add_library(reachcast
   src/prediction/registry.cpp
   # experiments
   src/experiments/experiment.cpp
+  src/experiments/runner.cpp
   src/experiments/recovery.cpp
   src/experiments/report.cpp
   src/experiments/selection.cpp

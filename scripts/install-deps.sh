@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev liburdfdom-dev liblbfgs-dev liblbfgspp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   python3-numpy python3-matplotlib
-  chromium
+  chromium parallel
 )
 missing=()
 for p in "${packages[@]}"; do

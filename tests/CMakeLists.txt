@@ -67,6 +67,10 @@ reachcast_test(prediction/predictor_contract_test)
 reachcast_test(experiments/selection_test)
 reachcast_test(experiments/experiment_test)
 reachcast_test(experiments/recovery_test)
+add_test(NAME Experiment.ShardedRunMergesToTheUnshardedRows
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiments/shard_test.sh
+    $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(Experiment.ShardedRunMergesToTheUnshardedRows PROPERTIES SKIP_RETURN_CODE 77)
 reachcast_test(experiments/viewer_page_test)
 # The viewer page in headless Chromium; skipped (77) without node, playwright-core or chromium.
 add_test(NAME Viewer.BrowserPage

@@ -77,6 +77,24 @@ void add_experiment(CLI::App& app) {
           loo_common->output);
   });
 
+  auto* merge = cmd->add_subcommand(
+      "merge", "Join the parts of a sharded run (--shard K/N) into the outputs of one run");
+  struct MergeArgs {
+    std::vector<std::string> parts;
+    std::string output;
+    bool force = false;
+  };
+  auto merge_args = std::make_shared<MergeArgs>();
+  merge->add_option("PART", merge_args->parts, "The output folder of every shard")->required();
+  merge->add_option("-o,--output", merge_args->output, "Output folder")->required();
+  merge->add_flag("--force", merge_args->force, "Overwrite an existing output folder");
+  merge->callback([merge_args] {
+    const HumanModel model = HumanModel::load_default();
+    print(merge_experiment(merge_args->parts, model, merge_args->output, merge_args->force,
+                           [](const std::string& line) { std::cerr << line << std::endl; }),
+          merge_args->output);
+  });
+
   auto* itf = cmd->add_subcommand(
       "interference",
       "Predict the test motions in which the partner comes close to the active hand");

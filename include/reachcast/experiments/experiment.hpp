@@ -63,6 +63,9 @@ struct ExperimentOptions {
   std::string weights_noreplan, weights_replan;
   bool force = false;    ///< overwrite an existing output folder
   int plot_motions = 3;  ///< test motions whose palm paths are plotted
+  /// "K/N": compute only the K-th of N disjoint parts of the rows (1 ≤ K ≤ N) and write a part
+  /// that merge_experiment joins with the others; "1/1" computes everything.
+  std::string shard = "1/1";
   /// Every plan runs its iteration cap (no early stop), one thread per plan (rows run in
   /// parallel).
   StompOptions stomp = [] {
@@ -97,8 +100,20 @@ struct TestMotion {
   bool has_partner = false;
 };
 
+/// How a protocol's input is made: the protocol and its arguments (what a merge of the parts of
+/// a sharded run rebuilds the input from).
+struct ExperimentSpec {
+  std::string protocol;     ///< "generalization", "leave-one-out" or "interference"
+  std::string train, test;  ///< folders (generalization, interference)
+  std::string data;         ///< folder (leave-one-out)
+  std::string scene;        ///< scene JSON, empty for none
+  std::string region;       ///< held-out region (leave-one-out), empty for the default choice
+  double threshold = 0.3;   ///< partner distance of the selection (interference), m
+};
+
 /// Everything a protocol hands to run_experiment.
 struct ExperimentInput {
+  ExperimentSpec spec;   ///< how it was made; empty protocol for inputs built in code
   std::string protocol;  ///< "generalization", "leave-one-out", "interference"
   std::vector<LoadedPair> train;
   std::vector<TestMotion> test;
@@ -151,6 +166,43 @@ struct ExperimentResult {
 
 /// A motion name as a file name: letters, digits, '-', '_' and '.' only ("motion" if none).
 std::string file_safe(const std::string& name);
+
+/// Part K of N of a sharded run (1-based).
+struct ShardSpec {
+  int index = 1, count = 1;
+};
+/// "K/N". @throws OptionError unless 1 ≤ K ≤ N ≤ 100000.
+ShardSpec parse_shard(const std::string& text);
+
+/// The defaults of ExperimentOptions (one instance).
+const ExperimentOptions& experiment_defaults();
+
+/// Refuses an output folder that cannot be used (exists without `force`, or is not a folder),
+/// before any work. @throws InputError naming the folder.
+void check_output_folder(const std::string& out_dir, bool force);
+/// check_output_folder, then creates the folder (removing the outputs of an earlier run).
+void prepare_output_folder(const std::string& out_dir, bool force);
+
+/// The input of a protocol. @throws InputError for unreadable folders or an unknown protocol.
+ExperimentInput experiment_input(const ExperimentSpec& spec, const HumanModel& model);
+
+/// run_experiment on the input of `spec`.
+ExperimentResult run_protocol(const ExperimentSpec& spec,
+                              const HumanModel& model,
+                              const ExperimentOptions& options,
+                              const std::string& out_dir);
+
+/// Joins the parts of a sharded run (the output folders of every shard K/N of one experiment)
+/// into the outputs of one unsharded run: the same scores.csv rows, predictions, weights and
+/// report. The input is rebuilt from the parts' spec, the options from their records, the
+/// learned weights are the parts' (every shard learns them identically).
+/// @throws InputError for a folder that is not a part, parts of different experiments, a
+/// missing or repeated shard, or an existing `out_dir` without `force`.
+ExperimentResult merge_experiment(const std::vector<std::string>& part_dirs,
+                                  const HumanModel& model,
+                                  const std::string& out_dir,
+                                  bool force = false,
+                                  const std::function<void(const std::string&)>& progress = {});
 
 /// Folder name of a condition: "<method>-replan" or "<method>-noreplan".
 std::string condition_name(const std::string& method, bool replan);
