@@ -37,6 +37,7 @@ add_library(reachcast
   src/core/parallel.cpp
   src/core/atomic_file.cpp
   src/core/random.cpp
+  src/core/motion.cpp
   # model
   src/model/human_model.cpp
   src/model/kinematics.cpp
@@ -48,6 +49,8 @@ add_library(reachcast
   # scene
   src/scene/geometry.cpp
   src/scene/scene.cpp
+  src/scene/partner.cpp
+  src/scene/clearance.cpp
   # features
   src/features/feature_set.cpp
   src/features/normalization.cpp

@@ -23,6 +23,7 @@ target_include_directories(model_fast_sincos_test PRIVATE ${PROJECT_SOURCE_DIR}/
 reachcast_test(scene/geometry_test)
 reachcast_test(scene/scene_test)
 reachcast_test(scene/scene_data_test)
+reachcast_test(scene/clearance_test)
 # io
 reachcast_test(io/recording_test)
 reachcast_test(io/joint_limits_test)

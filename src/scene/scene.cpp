@@ -271,6 +271,10 @@ ArmSphereLayout arm_sphere_layout(const HumanModel& model) {
   layout.upper_arm = spheres_for(length(Point::shoulder, Point::elbow), b.upper_arm_radius);
   layout.forearm = spheres_for(length(Point::elbow, Point::wrist), b.forearm_radius);
   layout.hand = spheres_for(length(Point::wrist, Point::palm), b.hand_radius);
+  layout.radius[0] = b.upper_arm_radius;
+  layout.radius[1] = b.forearm_radius;
+  layout.radius[2] = b.hand_radius;
+  layout.largest_radius = std::max({b.upper_arm_radius, b.forearm_radius, b.hand_radius});
   return layout;
 }
 
@@ -278,12 +282,21 @@ void arm_spheres(const HumanModel& model,
                  const ArmSphereLayout& layout,
                  const KinematicsData& fk,
                  Sphere* spheres) {
+  static_assert(sizeof(fk.points) == 3 * kNumPoints * sizeof(double));
+  arm_spheres(model, layout, fk.points[0].data(), spheres);
+}
+
+void arm_spheres(const HumanModel& model,
+                 const ArmSphereLayout& layout,
+                 const double* joint_centres,
+                 Sphere* spheres) {
   const BodyDimensions& b = model.body();
-  fill_segment(fk.point(Point::shoulder), fk.point(Point::elbow), b.upper_arm_radius,
-               layout.upper_arm, spheres);
-  fill_segment(fk.point(Point::elbow), fk.point(Point::wrist), b.forearm_radius, layout.forearm,
+  const auto point = [&](Point p) { return Eigen::Map<const Vector3>(joint_centres + 3 * int(p)); };
+  fill_segment(point(Point::shoulder), point(Point::elbow), b.upper_arm_radius, layout.upper_arm,
+               spheres);
+  fill_segment(point(Point::elbow), point(Point::wrist), b.forearm_radius, layout.forearm,
                spheres + layout.upper_arm);
-  fill_segment(fk.point(Point::wrist), fk.point(Point::palm), b.hand_radius, layout.hand,
+  fill_segment(point(Point::wrist), point(Point::palm), b.hand_radius, layout.hand,
                spheres + layout.first_hand());
 }
 

@@ -19,4 +19,7 @@ struct Motion {
   double duration() const { return times.size() > 0 ? times[times.size() - 1] : 0.0; }
 };
 
+/// Linear interpolation of a motion on its own times at t (clamped to its span).
+Configuration sample_motion_at(const Motion& motion, double t);
+
 }  // namespace reachcast

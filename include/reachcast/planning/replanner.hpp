@@ -79,8 +79,6 @@ struct ReplanResult {
 
 /// Linear interpolation of a uniformly timed trajectory at time t (clamped to its span).
 Configuration sample_trajectory(const Trajectory& trajectory, double t);
-/// Linear interpolation of a motion on its own times at t (clamped to its span).
-Configuration sample_motion_at(const Motion& motion, double t);
 
 /// Predicts the motion from problem.start over problem.duration.
 /// @throws InputError for invalid input (as GoalSetStomp::plan).

@@ -59,6 +59,9 @@ double signed_distance(const PartnerBody& body, const Vector3& point);
 struct ArmSphereLayout {
   /// Number of spheres on each segment; fixed per model so a trajectory's spheres fit in one array.
   int upper_arm = 0, forearm = 0, hand = 0;
+  /// Body radius of each segment (upper arm, forearm, hand), and the largest.
+  double radius[3] = {0.0, 0.0, 0.0};
+  double largest_radius = 0.0;
   int total() const { return upper_arm + forearm + hand; }
   /// Index of the first hand sphere (spheres [first_hand(), total()) belong to the hand).
   int first_hand() const { return upper_arm + forearm; }
@@ -73,6 +76,12 @@ ArmSphereLayout arm_sphere_layout(const HumanModel& model);
 void arm_spheres(const HumanModel& model,
                  const ArmSphereLayout& layout,
                  const KinematicsData& fk,
+                 Sphere* spheres);
+/// The same from joint centres: 3·kNumPoints values, Point k at 3k..3k+2 (KinematicsData::points,
+/// or a column of forward_kinematics_batch's matrix).
+void arm_spheres(const HumanModel& model,
+                 const ArmSphereLayout& layout,
+                 const double* joint_centres,
                  Sphere* spheres);
 
 /// Contact rule: people end their reaches touching the target, so the hand's spheres are not
