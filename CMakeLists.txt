@@ -52,7 +52,13 @@ add_library(reachcast
   src/scene/partner.cpp
   src/scene/clearance.cpp
   # features
+  src/features/term.cpp
   src/features/feature_set.cpp
+  src/features/registry.cpp
+  src/features/smoothness.cpp
+  src/features/distance.cpp
+  src/features/posture.cpp
+  src/features/obstacle.cpp
   src/features/normalization.cpp
   src/features/weights.cpp
   # planning

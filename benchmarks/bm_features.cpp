@@ -20,8 +20,7 @@ struct Fixture {
   Fixture() {
     context.model = &model;
     context.scene = &scene;
-    context.has_partner = true;
-    context.partner = pair.partner.positions.col(0);
+    context.partner = human_partner_state(model, pair.partner.positions.col(0));
     KinematicsData fk;
     forward_kinematics(model, trajectory.positions.col(99), &fk);
     context.goal_obstacle = scene.nearest_obstacle(fk.point(Point::palm));
@@ -43,11 +42,9 @@ BENCHMARK(BM_FeaturesAll100);
 
 void BM_FeaturesOneGroup100(benchmark::State& state) {
   static const Fixture f;
+  static const char* kNames[] = {"smoothness", "distance", "posture", "obstacle"};
   FeatureSetOptions options;
-  options.smoothness = state.range(0) == 0;
-  options.distance = state.range(0) == 1;
-  options.posture = state.range(0) == 2;
-  options.obstacle = state.range(0) == 3;
+  options.groups = {kNames[state.range(0)]};
   const FeatureSet set(options);
   FeatureWorkspace ws = set.make_workspace(100);
   Vector phi(set.size());
@@ -55,7 +52,6 @@ void BM_FeaturesOneGroup100(benchmark::State& state) {
     set.evaluate(f.trajectory, f.context, &ws, phi);
     benchmark::DoNotOptimize(phi.data());
   }
-  static const char* kNames[] = {"smoothness", "distance", "posture", "obstacle"};
   state.SetLabel(kNames[state.range(0)]);
 }
 BENCHMARK(BM_FeaturesOneGroup100)->DenseRange(0, 3);

@@ -46,8 +46,7 @@ struct Fixture {
   Fixture() {
     context.model = &model;
     context.scene = &scene;
-    context.has_partner = true;
-    context.partner = pair.partner.positions.col(0);
+    context.partner = human_partner_state(model, pair.partner.positions.col(0));
     context.goal_obstacle = reach.goal_obstacle;
     // Learned-like weights from the recorded motion (the limits' 2π lift), resampled.
     Recording wrapped = wrap_into_limits(pair.active, training_limits);

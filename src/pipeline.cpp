@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "reachcast/core/error.hpp"
 
@@ -97,7 +98,9 @@ ReplanResult predict_reach(const GoalSetStomp& stomp,
   problem.limits = &limits;
   problem.seed = seed;
   // Without re-planning the partner stays at its first configuration (the only plan is at t = 0).
-  problem.partner = reach.has_partner ? &reach.partner : nullptr;
+  std::optional<RecordedHumanPartner> partner;
+  if (reach.has_partner) partner.emplace(stomp.model(), reach.partner);
+  problem.partner = partner ? &*partner : nullptr;
 
   ReplanCost replan_cost;
   replan_cost.features = cost.features.get();

@@ -23,6 +23,7 @@ target_include_directories(model_fast_sincos_test PRIVATE ${PROJECT_SOURCE_DIR}/
 reachcast_test(scene/geometry_test)
 reachcast_test(scene/scene_test)
 reachcast_test(scene/scene_data_test)
+reachcast_test(scene/partner_test)
 reachcast_test(scene/clearance_test)
 # io
 reachcast_test(io/recording_test)
@@ -30,6 +31,11 @@ reachcast_test(io/joint_limits_test)
 reachcast_test(io/joint_centres_test)
 # features
 reachcast_test(features/feature_set_test)
+reachcast_test(features/term_contract_test)
+reachcast_test(features/smoothness_test)
+reachcast_test(features/distance_test)
+reachcast_test(features/posture_test)
+reachcast_test(features/obstacle_test)
 reachcast_test(features/feature_data_test)
 reachcast_test(features/weights_test)
 # evaluation

@@ -28,10 +28,7 @@ Vector recorded_features(const HumanModel& model,
   FeatureContext context;
   context.model = &model;
   context.scene = scene;
-  if (partner) {
-    context.has_partner = true;
-    context.partner = partner->positions.col(0);
-  }
+  if (partner) context.partner = human_partner_state(model, partner->positions.col(0));
   if (scene && !scene->empty()) {
     KinematicsData fk;
     forward_kinematics(model, trajectory.positions.col(trajectory.num_waypoints() - 1), &fk);

@@ -16,10 +16,8 @@ Preset parse_preset(const std::string& name) {
 
 PresetCost preset_cost(Preset preset) {
   PresetCost cost;
-  cost.features.smoothness = false;
-  cost.features.posture = false;
-  cost.features.distance = preset == Preset::conservative;
-  cost.features.obstacle = true;
+  cost.features.groups = {"obstacle"};
+  if (preset == Preset::conservative) cost.features.groups.push_back("distance");
   cost.features.obstacle_clearance = 0.04;
   cost.options.control_weight = 0.01;
   cost.options.obstacle_weight = 1000.0;
@@ -27,8 +25,8 @@ PresetCost preset_cost(Preset preset) {
   cost.weights.weights["obstacle/penetration"] = 1000.0;
   if (preset == Preset::conservative) {
     const FeatureSet set(cost.features);
-    for (const auto& name : set.names()) {
-      if (name.rfind("distance/", 0) == 0) cost.weights.weights[name] = 10.0;
+    for (const auto& name : set.terms()[std::size_t(set.find_group("distance"))]->names()) {
+      cost.weights.weights[name] = 10.0;
     }
   }
   cost.weights.info["preset"] = "\"" + to_string(preset) + "\"";

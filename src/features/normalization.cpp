@@ -5,7 +5,6 @@
 
 #include "reachcast/core/error.hpp"
 #include "reachcast/features/feature_set.hpp"
-#include "reachcast/model/human_model.hpp"
 
 namespace reachcast {
 
@@ -73,31 +72,18 @@ FeatureNormalization normalization_from_range(const Eigen::Ref<const Matrix>& ph
 
 FeatureNormalization fixed_normalization(const std::vector<std::string>& names,
                                          const Configuration& dof_range) {
-  // smoothness.cpp, "NEW FETURES July" block of the original.
-  static const double kSmoothness[kNumSmoothnessFeatures] = {
-      0.1519, 0.0033, 8.17e-07, 8.65e-11, 32.9508 / 100.0, 0.3675, 8.43e-04, 9.62e-08};
-  constexpr double kNumOriginalDofs = 70.0;  // HRICS_natural.cpp divides by all Move3D DoFs
-  const auto& all = all_feature_names();
+  const FeatureSet all;
   FeatureNormalization n;
   n.mode = FeatureNormalization::Mode::fixed;
   n.names = names;
   n.scale.resize(Index(names.size()));
   n.offset = Vector::Zero(Index(names.size()));
   for (size_t k = 0; k < names.size(); ++k) {
-    const auto it = std::find(all.begin(), all.end(), names[k]);
-    check_input(it != all.end(), "fixed_normalization: feature '", names[k],
+    const int index = all.find(names[k]);
+    check_input(index >= 0, "fixed_normalization: feature '", names[k],
                 "' is unknown, expected names from all_feature_names()");
-    const int g = int(it - all.begin());
-    double scale = 1.0;
-    if (g < kNumSmoothnessFeatures) {
-      scale = kSmoothness[g];
-    } else if (g >= kNumSmoothnessFeatures + kNumDistanceFeatures && g < kNumFeatures - 1) {
-      const int d = posture_dofs()[g - kNumSmoothnessFeatures - kNumDistanceFeatures];
-      check_input(std::isfinite(dof_range[d]) && dof_range[d] > 0, "fixed_normalization: range of ",
-                  dof_names()[d], " is ", dof_range[d], ", expected a finite range > 0 (rad)");
-      scale = 1.0 / (dof_range[d] * kNumOriginalDofs);
-    }
-    n.scale[Index(k)] = scale;
+    const int t = all.term_of(index);
+    n.scale[Index(k)] = all.terms()[size_t(t)]->fixed_scale(index - all.offset(t), dof_range);
   }
   return n;
 }

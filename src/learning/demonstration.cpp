@@ -174,8 +174,9 @@ FeatureContext feature_context(const Demonstration& demonstration,
   FeatureContext context;
   context.model = &model;
   context.scene = scene;
-  context.has_partner = demonstration.has_partner;
-  context.partner = demonstration.partner;
+  if (demonstration.has_partner) {
+    context.partner = human_partner_state(model, demonstration.partner);
+  }
   context.history = demonstration.history;
   context.goal_obstacle = demonstration.goal_obstacle;
   return context;

@@ -401,10 +401,12 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
   }
   const double mean_true = num_learned > 0 ? result.true_weights.mean() : 0.0;
   result.uniform_weights = Vector::Constant(num_learned, mean_true);
-  for (const char* group : {"all", "smoothness", "distance", "posture"}) {
+  std::vector<std::string> groups = features.groups();
+  groups.insert(groups.begin(), "all");
+  for (const std::string& group : groups) {
     std::vector<Index> rows;
     for (Index j = 0; j < num_learned; ++j) {
-      if (std::string(group) == "all" || group_of(result.names[std::size_t(j)]) == group) {
+      if (group == "all" || group_of(result.names[std::size_t(j)]) == group) {
         rows.push_back(j);
       }
     }

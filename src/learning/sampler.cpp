@@ -1,7 +1,6 @@
 #include "reachcast/learning/sampler.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,69 +38,7 @@ struct Worker {
   JointLimitProjection::Workspace limits;
   GoalSetProjection::Workspace goal;
   KinematicsData fk;
-  std::vector<Sphere> spheres;
 };
-
-/// What the penetration test of one demonstration needs (its context's colliders).
-struct CollisionContext {
-  const Scene* scene = nullptr;
-  bool has_partner = false;
-  PartnerBody partner;
-  int goal_obstacle = -1;
-  ContactRule contact;
-  /// Bounding balls (centre, radius) of the scene's obstacles and of the partner's capsules,
-  /// computed once per demonstration for the broad phase of penetration().
-  std::vector<Sphere> obstacle_bounds;
-  std::array<Sphere, kNumPartnerCapsules> partner_bounds;
-};
-
-/// Deepest penetration (m, ≥ 0) of the arm spheres into the obstacles or the partner's body at
-/// configuration q, the hand's spheres skipping the goal obstacle when `skip_goal` (the contact
-/// rule, as FeatureSet applies it).
-double penetration(const HumanModel& model,
-                   const ArmSphereLayout& layout,
-                   const CollisionContext& c,
-                   const Configuration& q,
-                   bool skip_goal,
-                   KinematicsData* fk,
-                   std::vector<Sphere>* spheres) {
-  forward_kinematics(model, q, fk);
-  arm_spheres(model, layout, *fk, spheres->data());
-  double depth = 0.0;
-  for (int j = 0; j < layout.total(); ++j) {
-    const Sphere& sphere = (*spheres)[size_t(j)];
-    const bool hand = j >= layout.first_hand();
-    // Only shapes closer than radius − depth can deepen the penetration: the bounding balls rule
-    // out most of them before their exact distance is computed.
-    auto deepen = [&](const Vector3& centre, double bound, auto&& exact) {
-      if ((sphere.centre - centre).norm() - bound < sphere.radius - depth) {
-        depth = std::max(depth, sphere.radius - exact());
-      }
-    };
-    if (c.scene) {
-      for (int o = 0; o < int(c.scene->obstacles().size()); ++o) {
-        if (hand && skip_goal && o == c.goal_obstacle) continue;
-        const Obstacle& obstacle = c.scene->obstacles()[size_t(o)];
-        const Sphere& bound = c.obstacle_bounds[size_t(o)];
-        deepen(bound.centre, bound.radius, [&] { return obstacle.signed_distance(sphere.centre); });
-      }
-    }
-    if (c.has_partner) {
-      for (int k = 0; k < kNumPartnerCapsules; ++k) {
-        const Sphere& bound = c.partner_bounds[size_t(k)];
-        deepen(bound.centre, bound.radius,
-               [&] { return signed_distance(c.partner[size_t(k)], sphere.centre); });
-      }
-    }
-  }
-  return depth;
-}
-
-/// Whether waypoint i of n (time step dt) lies in the contact rule's window.
-bool in_contact_window(const CollisionContext& c, Index i, Index n, double dt) {
-  const double window = c.contact.window * (1.0 + 1e-12) + 1e-12;
-  return c.contact.enabled && c.goal_obstacle >= 0 && double(n - 1 - i) * dt <= window;
-}
 
 std::string format_seconds(double s) {
   char buffer[32];
@@ -242,7 +179,6 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
     if (options.moving[size_t(j)]) sigma[j] = options.sigma * range[j] / 3.0;
   }
 
-  const ArmSphereLayout layout = arm_sphere_layout(model);
   const int threads =
       std::min(resolve_threads(options.threads), std::max(1, num_demos * options.samples));
   result.threads = threads;
@@ -253,7 +189,6 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
     w.features = features.make_workspace(n);
     w.limits = limit_projection.make_workspace();
     w.goal = goal_projection.make_workspace();
-    w.spheres.resize(size_t(layout.total()));
   }
 
   const int num_features = features.size();
@@ -261,31 +196,10 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
   Matrix demo_phi(num_features, num_demos);
   std::vector<FeatureContext> contexts;
   contexts.reserve(size_t(num_demos));
-  std::vector<CollisionContext> colliders(demonstrations.size());
   // Per-waypoint penetration of each demonstration that collides itself (empty if it does not).
   std::vector<Vector> demo_depth(demonstrations.size());
-  for (std::size_t d = 0; d < demonstrations.size(); ++d) {
-    const Demonstration& demo = demonstrations[d];
+  for (const Demonstration& demo : demonstrations) {
     contexts.push_back(feature_context(demo, model, scene));
-    CollisionContext& c = colliders[d];
-    c.scene = contexts.back().scene;
-    c.has_partner = demo.has_partner;
-    c.goal_obstacle = contexts.back().goal_obstacle;
-    c.contact = contexts.back().contact;
-    if (c.scene) {
-      for (const Obstacle& o : c.scene->obstacles()) {
-        c.obstacle_bounds.push_back({o.position, o.bounding_radius()});
-      }
-    }
-    if (demo.has_partner) {
-      KinematicsData partner_fk;
-      forward_kinematics(model, demo.partner, &partner_fk);
-      c.partner = partner_body(model, partner_fk);
-      for (int k = 0; k < kNumPartnerCapsules; ++k) {
-        const Capsule& capsule = c.partner[size_t(k)];
-        c.partner_bounds[size_t(k)] = {0.5 * (capsule.a + capsule.b), bounding_radius(capsule)};
-      }
-    }
   }
 
   // Work of one batch: slot (d, s) writes only its own column and record.
@@ -314,29 +228,24 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
       DemonstrationSampling& report = result.demonstrations[size_t(d)];
       report.demonstration_in_collision = w.features.in_collision;
       if (!w.features.in_collision || options.strict_collision) return;
+      const std::vector<double>& penetration = w.features.penetration;
       Vector& depth = demo_depth[size_t(d)];
-      depth.resize(n);
-      for (Index i = 0; i < n; ++i) {
-        depth[i] = penetration(
-            model, layout, colliders[size_t(d)], demo.trajectory.positions.col(i),
-            in_contact_window(colliders[size_t(d)], i, n, demo.trajectory.dt), &w.fk, &w.spheres);
-      }
+      depth = Eigen::Map<const Vector>(penetration.data(), Index(penetration.size()));
       report.demonstration_penetration = depth.maxCoeff();
     });
 
     parallel_for(count, threads, [&](int item, int worker) {
       Worker& w = workers[size_t(worker)];
       // A colliding sample of a demonstration that collides itself is kept if it penetrates
-      // nowhere deeper than the demonstration at the same waypoint (+ tolerance).
-      const auto penetrates_like_demo = [&](int d, const Matrix& q) {
+      // nowhere deeper than the demonstration at the same waypoint (+ tolerance); both depths
+      // come from the feature evaluation's per-waypoint penetration.
+      const auto penetrates_like_demo = [&](int d) {
         const Vector& depth = demo_depth[size_t(d)];
         if (depth.size() == 0) return false;
-        const double dt = demonstrations[size_t(d)].trajectory.dt;
         for (Index i = 0; i < n; ++i) {
-          const double p =
-              penetration(model, layout, colliders[size_t(d)], q.col(i),
-                          in_contact_window(colliders[size_t(d)], i, n, dt), &w.fk, &w.spheres);
-          if (p > depth[i] + options.penetration_tolerance) return false;
+          if (w.features.penetration[size_t(i)] > depth[i] + options.penetration_tolerance) {
+            return false;
+          }
         }
         return true;
       };
@@ -372,7 +281,7 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
           palm_after = gr.goal_error;
         }
         features.evaluate(w.trajectory, contexts[size_t(d)], &w.features, phi.col(item));
-        if (w.features.in_collision && !penetrates_like_demo(d, q)) {
+        if (w.features.in_collision && !penetrates_like_demo(d)) {
           ++slot.counts.rejected_collision;
           continue;
         }

@@ -29,8 +29,9 @@ FeatureCost::FeatureCost(const FeatureSet& features,
   check_argument(std::isfinite(options_.control_weight) && options_.control_weight >= 0,
                  "FeatureCostOptions::control_weight = ", options_.control_weight,
                  ". Violated constraint: control_weight >= 0");
-  if (features.options().obstacle && !std::isnan(options_.obstacle_weight)) {
-    weights_[features.index("obstacle/penetration")] = options_.obstacle_weight;
+  const int obstacle = features.find("obstacle/penetration");
+  if (obstacle >= 0 && !std::isnan(options_.obstacle_weight)) {
+    weights_[obstacle] = options_.obstacle_weight;
   }
 }
 
@@ -61,7 +62,7 @@ double FeatureCost::evaluate(const Trajectory& trajectory,
 }
 
 bool FeatureCost::in_collision(const Configuration& q, CostWorkspace* workspace) const {
-  if (!features_->options().obstacle) return false;
+  if (!features_->checks_collisions()) return false;
   auto* ws = static_cast<FeatureCostWorkspace*>(workspace);
   // Two copies of q one (long) step apart: the first lies outside the contact window, so the
   // obstacle holding the goal is checked too.

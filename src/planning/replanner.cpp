@@ -127,13 +127,10 @@ ReplanResult predict_motion(const GoalSetStomp& stomp,
   double t = 0;
   Configuration current = problem.start;
   for (int k = 0;; ++k) {
-    // Plan the rest of the motion from time t, the partner where the recording has it at t.
+    // Plan the rest of the motion from time t, the partner held at its state at t.
     const double remaining = duration - t;
     FeatureContext context = cost.context;
-    if (problem.partner) {
-      context.has_partner = true;
-      context.partner = sample_motion_at(*problem.partner, t);
-    }
+    if (problem.partner) context.partner = problem.partner->state_at(t);
     context.history = history_before(executed, problem.start, problem.history, t,
                                      remaining / double(n - 1), options.history);
     const FeatureCost plan_cost(*cost.features, context, cost.weights, cost.options);

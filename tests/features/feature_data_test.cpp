@@ -93,12 +93,17 @@ FeatureContext context_for(const Pair& p, bool partner) {
   FeatureContext c;
   c.model = &model();
   c.scene = &scene();
-  c.has_partner = partner;
-  c.partner = p.partner;
+  if (partner) c.partner = human_partner_state(model(), p.partner);
   KinematicsData fk;
   forward_kinematics(model(), p.active.positions.rightCols<1>(), &fk);
   c.goal_obstacle = scene().nearest_obstacle(fk.point(Point::palm));
   return c;
+}
+
+// First feature and number of features of a group in the set.
+std::pair<int, int> group_range(const FeatureSet& set, const char* group) {
+  const int t = set.find_group(group);
+  return {set.offset(t), set.terms()[std::size_t(t)]->size()};
 }
 
 TEST(FeatureData, RecordedReachesGiveFiniteNonNegativeFeatures) {
@@ -129,8 +134,12 @@ TEST(FeatureData, RecordedReachesGiveFiniteNonNegativeFeatures) {
       prev = fk.point(Point::wrist);
     }
     EXPECT_NEAR(length, polyline, 1e-9);
-    for (int k = 0; k < kNumSmoothnessFeatures; ++k) EXPECT_GT(phi[k], 0.0) << set.names()[k];
-    distance_total += phi.segment(kNumSmoothnessFeatures, kNumDistanceFeatures).sum();
+    const auto [smooth_first, smooth_count] = group_range(set, "smoothness");
+    for (int k = smooth_first; k < smooth_first + smooth_count; ++k) {
+      EXPECT_GT(phi[k], 0.0) << set.names()[std::size_t(k)];
+    }
+    const auto [distance_first, distance_count] = group_range(set, "distance");
+    distance_total += phi.segment(distance_first, distance_count).sum();
   }
   // Two people reaching into a shared workspace come within 0.8 m of each other.
   EXPECT_GT(distance_total, 0.0);
@@ -151,13 +160,15 @@ TEST(FeatureData, RangeNormalisationMapsTheSetIntoUnitInterval) {
     EXPECT_GE(x.minCoeff(), 0.0);
     EXPECT_LE(x.maxCoeff(), 1.0 + 1e-12);
   }
-  for (int k = 0; k < kNumDistanceFeatures; ++k) {
-    const std::string& name = set.names()[kNumSmoothnessFeatures + k];
+  const auto [distance_first, distance_count] = group_range(set, "distance");
+  for (int k = distance_first; k < distance_first + distance_count; ++k) {
+    const std::string& name = set.names()[std::size_t(k)];
     EXPECT_NE(std::find(n.zero_range.begin(), n.zero_range.end(), name), n.zero_range.end())
         << name;
-    EXPECT_EQ(n.scale[kNumSmoothnessFeatures + k], 0.0);
+    EXPECT_EQ(n.scale[k], 0.0);
   }
-  for (int k = 0; k < kNumSmoothnessFeatures; ++k) EXPECT_GT(n.scale[k], 0.0);
+  const auto [smooth_first, smooth_count] = group_range(set, "smoothness");
+  for (int k = smooth_first; k < smooth_first + smooth_count; ++k) EXPECT_GT(n.scale[k], 0.0);
 }
 
 }  // namespace

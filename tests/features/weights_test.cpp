@@ -73,10 +73,10 @@ TEST(Normalization, FixedUsesTheReferenceConstants) {
   range[dof::kElbowZ] = 0.5;
   const FeatureNormalization n = fixed_normalization(set.names(), range);
   EXPECT_EQ(n.mode, FeatureNormalization::Mode::fixed);
-  EXPECT_EQ(n.scale[0], 0.1519);
-  EXPECT_EQ(n.scale[3], 8.65e-11);
-  EXPECT_EQ(n.scale[4], 32.9508 / 100);
-  EXPECT_EQ(n.scale[7], 9.62e-08);
+  EXPECT_EQ(n.scale[set.index("smoothness/config_length")], 0.1519);
+  EXPECT_EQ(n.scale[set.index("smoothness/config_jerk")], 8.65e-11);
+  EXPECT_EQ(n.scale[set.index("smoothness/task_length")], 32.9508 / 100);
+  EXPECT_EQ(n.scale[set.index("smoothness/task_jerk")], 9.62e-08);
   EXPECT_EQ(n.scale[set.index("distance/wrist-wrist")], 1.0);
   EXPECT_DOUBLE_EQ(n.scale[set.index("posture/rElbowZ")], 1.0 / (0.5 * 70));
   EXPECT_DOUBLE_EQ(n.scale[set.index("posture/TorsoX")], 1.0 / (2.0 * 70));
@@ -142,19 +142,20 @@ TEST(Weights, EffectiveWeightsFoldTheScaleAndListMissingFeatures) {
   WeightMatch match;
   const Vector w = fw.effective_weights(set, &match);
   ASSERT_EQ(w.size(), set.size());
-  EXPECT_DOUBLE_EQ(w[3], 2.0 * 8.65e-11);
+  const int jerk = set.index("smoothness/config_jerk");
+  EXPECT_DOUBLE_EQ(w[jerk], 2.0 * 8.65e-11);
   EXPECT_DOUBLE_EQ(w[set.index("posture/rElbowZ")], 3.0 / (1.5 * 70));
-  EXPECT_EQ(w.cwiseAbs().sum(), std::abs(w[3]) + std::abs(w[set.index("posture/rElbowZ")]));
-  EXPECT_EQ(match.missing.size(), 35u);
+  EXPECT_EQ(w.cwiseAbs().sum(), std::abs(w[jerk]) + std::abs(w[set.index("posture/rElbowZ")]));
+  EXPECT_EQ(match.missing.size(), std::size_t(set.size() - 2));
   EXPECT_TRUE(match.ignored.empty());
 
   // Mode none: scale 1.
   fw.normalization = {};
-  EXPECT_EQ(fw.effective_weights(set)[3], 2.0);
+  EXPECT_EQ(fw.effective_weights(set)[jerk], 2.0);
 
   // A known feature the set disables is ignored and reported.
   FeatureSetOptions o;
-  o.posture = false;
+  o.groups = {"smoothness", "distance", "obstacle"};
   const FeatureSet no_posture(o);
   fw.effective_weights(no_posture, &match);
   EXPECT_EQ(match.ignored, std::vector<std::string>{"posture/rElbowZ"});

@@ -31,6 +31,17 @@ Configuration reach_at(double t, double duration, double amplitude) {
   return q;
 }
 
+/// The context's partner is the demonstration's partner configuration: its joint centres.
+void expect_same_partner(const PartnerState& state, const Configuration& partner) {
+  KinematicsData fk;
+  forward_kinematics(model(), partner, &fk);
+  EXPECT_EQ(state.points[0], fk.point(Point::pelvis));
+  EXPECT_EQ(state.points[1], fk.point(Point::wrist));
+  EXPECT_EQ(state.points[2], fk.point(Point::elbow));
+  EXPECT_EQ(state.points[3], fk.point(Point::shoulder));
+  EXPECT_EQ(state.capsules.size(), std::size_t(kNumPartnerCapsules));
+}
+
 /// The reach of `duration` s recorded at 100 Hz.
 Motion synthetic_motion(double duration, const std::string& name, double amplitude = 0.6) {
   const Index frames = Index(std::llround(duration / 0.01)) + 1;
@@ -106,7 +117,8 @@ TEST(DemonstrationTest, CutsASyntheticRecordingOfKnownDuration) {
 
   const FeatureContext context = feature_context(demos[2], model(), nullptr);
   EXPECT_EQ(context.model, &model());
-  EXPECT_TRUE(context.has_partner);
+  ASSERT_TRUE(context.partner.has_value());
+  expect_same_partner(*context.partner, demos[2].partner);
   EXPECT_EQ(context.history, demos[2].history);
 }
 

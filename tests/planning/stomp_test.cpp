@@ -241,8 +241,7 @@ TEST_F(StompRealReach, ShortRunWithRealFeatures) {
   FeatureContext context;
   context.model = &model_;
   context.scene = &scene;
-  context.has_partner = true;
-  context.partner = partner.col(0);
+  context.partner = human_partner_state(model_, partner.col(0));
   context.goal_obstacle = scene.nearest_obstacle(reach_.goal);
   const FeatureSet features;
   const FeatureCost cost(features, context, Vector::Ones(features.size()));

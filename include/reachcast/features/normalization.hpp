@@ -46,11 +46,9 @@ FeatureNormalization::Mode parse_normalization_mode(const std::string& text,
 FeatureNormalization normalization_from_range(const Eigen::Ref<const Matrix>& phis,
                                               const std::vector<std::string>& names);
 
-/// The reference's fixed constants (reference §2.1): smoothness × (0.1519, 0.0033, 8.17e−07,
-/// 8.65e−11, 32.9508/100, 0.3675, 8.43e−04, 9.62e−08), distances × 1, obstacle × 1, and posture
-/// terms × 1/(range_k · 70), range_k the DoF's range (the original divided each |Δq_k| by the
-/// sampling range and by 70, its number of DoFs; here the whole factor is in the scale).
-/// @param dof_range per-DoF range (rad) of the posture DoFs, e.g. joint-limit max − min.
+/// The reference's fixed constants (reference §2.1): each term's FeatureTerm::fixed_scale (the
+/// smoothness constants, 1/(range_k · 70) for the posture terms, 1 for the others).
+/// @param dof_range per-DoF range (rad), e.g. joint-limit max − min.
 /// @throws InputError for an unknown name or a posture range that is not finite and positive.
 FeatureNormalization fixed_normalization(const std::vector<std::string>& names,
                                          const Configuration& dof_range);

@@ -18,7 +18,8 @@
 ///  5. features Φ with the demonstration's FeatureContext (feature_context(): history, partner,
 ///     goal obstacle, contact rule); FeatureWorkspace::in_collision rejects the attempt, relative
 ///     to the demonstration's own penetration when the demonstration collides (see
-///     SamplerOptions::strict_collision).
+///     SamplerOptions::strict_collision; both penetrations per waypoint from
+///     FeatureWorkspace::penetration).
 /// A failed projection (limits infeasible, goal not reached within goal_set.tolerance) also
 /// rejects the attempt. A sample slot whose max_attempts attempts are all rejected stays empty.
 ///

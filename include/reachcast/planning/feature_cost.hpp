@@ -36,7 +36,8 @@ class FeatureCost : public TrajectoryCost {
   double evaluate(const Trajectory& trajectory,
                   CostWorkspace* workspace,
                   Eigen::Ref<Vector> per_waypoint) const override;
-  /// Arm spheres penetrating an obstacle or the partner at q (needs the obstacle group).
+  /// Arm spheres penetrating an obstacle or the partner at q (needs a term that checks
+  /// collisions, such as the obstacle term).
   bool in_collision(const Configuration& q, CostWorkspace* workspace) const override;
 
  private:

@@ -1,8 +1,8 @@
 #pragma once
 /// Iterative re-planning (paper §"Iterative re-planning"): every `step` seconds the first `step` of
-/// the current plan is executed, the partner moves to its recorded configuration at that time, and
-/// the rest of the motion is re-planned with Goal Set STOMP, warm-started from the previous plan
-/// and with the last executed configurations as the smoothness history.
+/// the current plan is executed, the partner moves to its state at that time (Partner::state_at),
+/// and the rest of the motion is re-planned with Goal Set STOMP, warm-started from the previous
+/// plan and with the last executed configurations as the smoothness history.
 
 #include <cstdint>
 #include <functional>
@@ -13,11 +13,12 @@
 #include "reachcast/features/feature_set.hpp"
 #include "reachcast/planning/feature_cost.hpp"
 #include "reachcast/planning/stomp.hpp"
+#include "reachcast/scene/partner.hpp"
 
 namespace reachcast {
 
 struct ReplanOptions {
-  bool replan = true;  ///< false: one plan with the partner at its first configuration
+  bool replan = true;  ///< false: one plan with the partner at its state at time 0
   double step = 0.1;   ///< s executed between re-plans (the original's 0.1 s)
   int history = 7;     ///< configurations of the executed motion handed to each re-plan
   /// s, time step of the executed motion: the grid is duration / round(duration / output_dt), so
@@ -38,9 +39,9 @@ struct ReplanProblem {
   Vector3 goal = Vector3::Zero();
   double duration = 0.0;  ///< s
   const JointLimits* limits = nullptr;
-  /// The partner's recorded motion (its times from 0 at the start of the prediction); nullptr: no
-  /// partner. It is held at its configuration at each plan's start time.
-  const Motion* partner = nullptr;
+  /// The partner (its time from 0 at the start of the prediction); nullptr: no partner. Each
+  /// plan holds it at its state at the plan's start time.
+  const Partner* partner = nullptr;
   std::uint64_t seed = 0;
 };
 
