@@ -4,6 +4,7 @@
 // zero where its definition says. Deliberately broken terms show that the checks can fail.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <string>
@@ -344,7 +345,7 @@ class DoubleCountingTerm : public FeatureTerm {
   }
 };
 
-// Counts its evaluations in a member: results depend on history and race between threads.
+// Counts its evaluations in a member: results depend on what was evaluated before.
 class StatefulTerm : public FeatureTerm {
  public:
   StatefulTerm() : FeatureTerm("stateful", {"calls"}, Split::uniform) {}
@@ -358,7 +359,7 @@ class StatefulTerm : public FeatureTerm {
   }
 
  private:
-  mutable long calls_ = 0;
+  mutable std::atomic<long> calls_{0};  // atomic: stateful, but without a data race
 };
 
 TEST(AllocationCounter, CountsAnAllocation) {

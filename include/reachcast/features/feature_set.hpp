@@ -76,6 +76,7 @@ class FeatureSet {
   /// @throws InputError if there is no term or two features share a name.
   explicit FeatureSet(std::vector<std::shared_ptr<const FeatureTerm>> terms);
 
+  /// The options the set was built from (the defaults for a set of given terms).
   const FeatureSetOptions& options() const { return options_; }
   /// Names of the features, in Φ order.
   const std::vector<std::string>& names() const { return names_; }
