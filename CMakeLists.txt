@@ -40,6 +40,7 @@ add_library(reachcast
   src/core/options.cpp
   src/core/random.cpp
   src/core/trajectory.cpp
+  src/core/motion.cpp
   # model
   src/model/human_model.cpp
   src/model/kinematics.cpp
@@ -51,8 +52,16 @@ add_library(reachcast
   # scene
   src/scene/geometry.cpp
   src/scene/scene.cpp
+  src/scene/partner.cpp
+  src/scene/clearance.cpp
   # features
+  src/features/term.cpp
   src/features/feature_set.cpp
+  src/features/registry.cpp
+  src/features/smoothness.cpp
+  src/features/distance.cpp
+  src/features/posture.cpp
+  src/features/obstacle.cpp
   src/features/normalization.cpp
   src/features/weights.cpp
   # planning

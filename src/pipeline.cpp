@@ -34,7 +34,7 @@ RecordedReach recorded_reach(const HumanModel& model,
     check_input(partner->num_frames() == active.num_frames(), active.path, " and ", partner->path,
                 ": ", active.num_frames(), " and ", partner->num_frames(),
                 " frames, expected the same time window");
-    r.partner = std::make_shared<const Motion>(to_motion(*partner));
+    r.partner = std::make_shared<const RecordedHumanPartner>(model, to_motion(*partner));
   }
   if (scene && !scene->empty()) {
     r.scene = scene;
@@ -144,10 +144,7 @@ Vector recorded_features(const HumanModel& model,
   FeatureContext context;
   context.model = &model;
   context.scene = scene;
-  if (partner) {
-    context.has_partner = true;
-    context.partner = partner->positions.col(0);
-  }
+  if (partner) context.partner = human_partner_state(model, partner->positions.col(0));
   if (scene && !scene->empty()) {
     context.goal_obstacle = scene->nearest_obstacle(
         palm_point(model, trajectory.positions.col(trajectory.num_waypoints() - 1)));

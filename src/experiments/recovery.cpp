@@ -245,8 +245,9 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
     const auto t1 = Clock::now();
     std::vector<Demonstration> recorded;
     for (std::size_t p = 0; p < count; ++p) {
-      auto d = make_demonstrations(reaches[p].recorded, reaches[p].request.partner.get(), model,
-                                   scene, DemonstrationOptions{}, int(p));
+      const Motion partner = to_motion(pairs[p].partner);
+      auto d = make_demonstrations(reaches[p].recorded, &partner, model, scene,
+                                   DemonstrationOptions{}, int(p));
       recorded.push_back(std::move(d.front()));
     }
     FeatureData phis;
@@ -335,8 +336,9 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
     const Configuration end = planned.executed.positions.rightCols<1>();
     s.request.goal = palm_point(model, end);
     if (scene && !scene->empty()) s.request.goal_obstacle = scene->nearest_obstacle(s.request.goal);
-    auto d = make_demonstrations(s.recorded, s.request.partner.get(), model, scene,
-                                 DemonstrationOptions{}, int(demos.size()));
+    const Motion partner = to_motion(pairs[p].partner);
+    auto d = make_demonstrations(s.recorded, &partner, model, scene, DemonstrationOptions{},
+                                 int(demos.size()));
     demos.push_back(std::move(d.front()));
     synthetic.push_back(std::move(s));
   }
@@ -406,10 +408,12 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
   }
   const double mean_true = num_learned > 0 ? result.true_weights.mean() : 0.0;
   result.uniform_weights = Vector::Constant(num_learned, mean_true);
-  for (const char* group : {"all", "smoothness", "distance", "posture"}) {
+  std::vector<std::string> groups = features.groups();
+  groups.insert(groups.begin(), "all");
+  for (const std::string& group : groups) {
     std::vector<Index> rows;
     for (Index j = 0; j < num_learned; ++j) {
-      if (std::string(group) == "all" || group_of(result.names[std::size_t(j)]) == group) {
+      if (group == "all" || group_of(result.names[std::size_t(j)]) == group) {
         rows.push_back(j);
       }
     }

@@ -143,7 +143,7 @@ Plan plan_experiment(const ExperimentInput& input,
     reach.recorded = std::move(recorded.recorded);
     reach.raw_active = to_motion(t.active);
     reach.has_partner = t.has_partner;
-    if (t.has_partner) reach.raw_partner = *reach.request.partner;
+    if (t.has_partner) reach.raw_partner = to_motion(t.partner);
     plan.partner_free += !t.has_partner;
     // A goal out of reach is invalid input: refuse it before hours of work, not after.
     validate_request(model, reach.request);

@@ -6,7 +6,8 @@
 /// its first frame against the request's start palm, plus palm position at its last frame against
 /// the request's goal (m; the two distances are summed so neither end dominates, both being in the
 /// same unit and of similar size). With partner_weight > 0 and a partner in both, the distance
-/// between the partners' start palms is added, weighted.
+/// between the partners' start wrists is added, weighted (the wrist is one of the points every
+/// partner supplies, PartnerState).
 ///
 /// Retargeting, in order:
 /// 1. Uniform time scaling: the neighbour resampled to N waypoints over its own duration
@@ -50,7 +51,7 @@ std::vector<TrainingMotion> training_motions(const std::vector<LoadedPair>& pair
 
 /// Options of NearestNeighbourPredictor.
 struct NearestNeighbourOptions {
-  /// Weight of the partners' start palm distance in the score (0: ignore the partner).
+  /// Weight of the partners' start wrist distance in the score (0: ignore the partner).
   double partner_weight = 0.0;
   /// Held DoFs carry the start offset over the whole motion (see the file comment); false: they
   /// fade like the arm DoFs.
@@ -70,7 +71,7 @@ struct NeighbourMatch {
   std::string name;               ///< its name
   double start_distance = 0.0;    ///< start palm distance (m)
   double goal_distance = 0.0;     ///< end palm to request goal (m)
-  double partner_distance = 0.0;  ///< partner start palm distance (m; 0 if not used)
+  double partner_distance = 0.0;  ///< partner start wrist distance (m; 0 if not used)
   double score = 0.0;             ///< start + goal + partner_weight · partner distance
 };
 
@@ -108,7 +109,7 @@ class NearestNeighbourPredictor : public Predictor {
   HumanModel model_;
   std::vector<TrainingMotion> motions_;
   NearestNeighbourOptions options_;
-  std::vector<Vector3> start_palm_, end_palm_, partner_palm_;
+  std::vector<Vector3> start_palm_, end_palm_, partner_wrist_;
   std::string name_ = "nearest-neighbour";
 };
 

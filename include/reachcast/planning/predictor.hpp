@@ -13,6 +13,7 @@
 #include "reachcast/core/types.hpp"
 #include "reachcast/model/human_model.hpp"
 #include "reachcast/model/joint_limits.hpp"
+#include "reachcast/scene/partner.hpp"
 
 namespace reachcast {
 
@@ -40,9 +41,8 @@ struct PredictionRequest {
   std::vector<NamedGoal> candidates;
   /// Duration from the start to the end of the reach (s).
   double duration = 1.0;
-  /// The partner's motion, times from the start (its frame 0 is the partner at the start);
-  /// nullptr: no partner.
-  std::shared_ptr<const Motion> partner;
+  /// The partner (a recorded human, a robot), time 0 = the start; nullptr: no partner.
+  std::shared_ptr<const Partner> partner;
   /// Static obstacles; nullptr for none. Not owned.
   const Scene* scene = nullptr;
   /// Obstacle of `scene` holding the goal (contact rule), −1 for none.
@@ -61,8 +61,6 @@ struct PredictionRequest {
 
   /// Time step of the prediction: duration / (num_waypoints − 1).
   double dt() const { return duration / double(num_waypoints - 1); }
-  /// The partner's configuration at the start (valid if partner is set).
-  Configuration partner_start() const;
 };
 
 /// Throws InputError naming the field unless the request is valid by itself: finite start, goal,
