@@ -4,6 +4,7 @@ project(reachcast VERSION 0.1.0 LANGUAGES CXX)
 option(REACHCAST_BUILD_TESTS "Build the test suite" ON)
 option(REACHCAST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(REACHCAST_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(REACHCAST_BUILD_FUZZERS "Build the libFuzzer harnesses of the readers (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -36,6 +37,7 @@ add_library(reachcast
   # core
   src/core/parallel.cpp
   src/core/atomic_file.cpp
+  src/core/input.cpp
   src/core/random.cpp
   # model
   src/model/human_model.cpp
@@ -125,6 +127,9 @@ if(REACHCAST_BUILD_TESTS)
 endif()
 if(REACHCAST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(REACHCAST_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Install and export: find_package(reachcast) then link reachcast::reachcast.

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Installs the Debian packages reachcast needs to build, test and benchmark (run as root).
+# Installs the Debian packages reachcast needs to build, test, fuzz (clang and its libFuzzer and
+# sanitizer runtimes) and benchmark (run as root).
 # Does nothing when everything is already there.
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev liburdfdom-dev liblbfgs-dev liblbfgspp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
-  python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -16,6 +16,8 @@ function(reachcast_test path)
 endfunction()
 
 reachcast_test(core/random_test)
+reachcast_test(core/input_test)
+reachcast_test(core/atomic_file_test)
 reachcast_test(model/kinematics_test)
 reachcast_test(model/fast_sincos_test)
 target_include_directories(model_fast_sincos_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -55,6 +57,17 @@ reachcast_test(learning/learn_test)
 reachcast_test(learning/recovery_test)
 # apps
 reachcast_test(apps/cli_test)
+# The bad-input table: one test per kind, through the real binary.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_inputs.txt)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_inputs.txt bad_input_rows REGEX "^[a-z]")
+foreach(row IN LISTS bad_input_rows)
+  string(REGEX MATCH "^[a-z0-9-]+" kind "${row}")
+  add_test(NAME BadInput.${kind}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.py
+      $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data ${kind})
+endforeach()
 # baselines
 reachcast_test(baselines/min_jerk_test)
 reachcast_test(baselines/nearest_neighbour_test)

@@ -23,7 +23,9 @@ void add_common(CLI::App* cmd, CommonArgs* args) {
   cmd->add_option("--runs", args->options.runs, "Runs per test motion of the stochastic methods")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--seed", args->options.seed, "Seed of the predictions")->capture_default_str();
+  cmd->add_option("--seed", args->options.seed, "Seed of the predictions")
+      ->capture_default_str()
+      ->check(kSeed);
   cmd->add_option("--threads", args->options.threads, "Worker threads (0 = all cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));

@@ -99,10 +99,11 @@ void add_demo(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "Output folder (overwritten)")
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
   cmd->add_option("--samples", args->samples, "IOC samples per demonstration")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed")->capture_default_str()->check(kSeed);
   cmd->callback([args] {
     namespace fs = std::filesystem;
     const fs::path root(args->data);

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/io/recording.hpp"
 #include "reachcast/learning/learn.hpp"
@@ -46,12 +47,13 @@ void add_learn(CLI::App& app) {
                   "IOC sampling noise: sigma x range/3 per DoF (the original's 1e-4)")
       ->capture_default_str()
       ->check(kPositive);
-  cmd->add_option("--seed", args->seed, "Seed of the sampler")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the sampler")->capture_default_str()->check(kSeed);
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
   cmd->add_option("-o,--output", args->output, "Output weights JSON")->required();
   cmd->callback([args] {
+    check_output_file(args->output);  // before the learning, not after
     LearnOptions options;
     options.demos.cut = args->cut;
     options.sampler.samples = args->samples;

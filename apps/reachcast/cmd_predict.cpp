@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/io/recording.hpp"
 #include "reachcast/pipeline.hpp"
@@ -33,8 +34,12 @@ void add_predict(CLI::App& app) {
   preset->excludes(weights);
   cmd->add_option("--limits", args->limits,
                   "Joint limits JSON (default: the weights file's, else the shipped T-RO limits)");
-  cmd->add_option("--seed", args->seed, "Seed of the stochastic optimiser")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the stochastic optimiser")
+      ->capture_default_str()
+      ->check(kSeed);
+  cmd->add_option("--threads", args->threads, "Threads (0 = all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
   cmd->add_flag("--end-at-rest", args->end_at_rest,
                 "The free end rests (the motion stops at the goal) instead of the original's");
   cmd->add_option("--seed-timing", args->seed_timing,
@@ -44,6 +49,7 @@ void add_predict(CLI::App& app) {
                 "Re-plan every 0.1 s with the partner following its recording");
   cmd->add_option("-o,--output", args->output, "Predicted motion (50-column CSV)")->required();
   cmd->callback([args] {
+    check_output_file(args->output);  // before the prediction, not after
     check_input(!args->preset.empty() || !args->weights.empty(),
                 "predict: give --preset aggressive|conservative or --weights W.json");
     const HumanModel model = HumanModel::load_default();

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/io/csv.hpp"
 #include "reachcast/io/recording.hpp"
@@ -96,6 +97,7 @@ void add_limits(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("-o,--output", args->output, "Output JSON file")->required();
   cmd->callback([args] {
+    check_output_file(args->output);  // before reading the recordings, not after
     const HumanModel model = HumanModel::load_default();
     std::vector<Recording> recordings;
     for (const auto& dir : args->data) {

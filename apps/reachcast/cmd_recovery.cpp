@@ -46,12 +46,13 @@ void add_recovery(CLI::App& app) {
                   "IOC sampling noise: sigma x range/3 per DoF (the original's 1e-4)")
       ->capture_default_str()
       ->check(kPositive);
-  cmd->add_option("--seed", args->seed, "Seed of the study")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the study")->capture_default_str()->check(kSeed);
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
   cmd->add_option("-o,--output", args->output, "Write the report as Markdown");
   cmd->callback([args] {
+    if (!args->output.empty()) check_output_file(args->output);  // before the study, not after
     RecoveryOptions options;
     options.motions = args->motions;
     options.samples = args->samples;

@@ -2,7 +2,9 @@
 // Subcommands of the reachcast tool. Each registers itself on the CLI11 app and runs through the
 // library; errors travel as exceptions to main, which prints one line and sets the exit code.
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,17 @@ inline const CLI::Validator kPositive(
       return ok ? std::string() : "expected a positive number, got " + text;
     },
     "POSITIVE");
+
+/// Accepts a seed: a whole number in [0, 2^64 − 1] (CLI11 alone wraps "-1" around).
+inline const CLI::Validator kSeed(
+    [](std::string& text) {
+      std::uint64_t v = 0;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+      const bool ok = !text.empty() && ec == std::errc() && end == text.data() + text.size();
+      return ok ? std::string()
+                : "expected a whole number in [0, 18446744073709551615], got " + text.substr(0, 60);
+    },
+    "SEED");
 
 /// The embedded data folder (data/ in the source tree), for defaults.
 std::string embedded_data_dir();

@@ -108,8 +108,7 @@ GaussianMixture GaussianMixture::marginal(Index first, Index count) const {
 
 void GmmFitOptions::validate() const {
   auto check = [](bool ok, const char* field, double value, const char* constraint) {
-    check_argument(ok, "GmmFitOptions::", field, " = ", value,
-                   ". Violated constraint: ", constraint);
+    check_option(ok, "GmmFitOptions::", field, " = ", value, ". Violated constraint: ", constraint);
   };
   check(num_components >= 1, "num_components", num_components, "num_components >= 1");
   check(max_iterations >= 0, "max_iterations", max_iterations, "max_iterations >= 0");

@@ -50,8 +50,7 @@ double gmm_gmr_blend(double tau) {
 
 void GmmGmrOptions::validate() const {
   auto check = [](bool ok, const char* field, double value, const char* constraint) {
-    check_argument(ok, "GmmGmrOptions::", field, " = ", value,
-                   ". Violated constraint: ", constraint);
+    check_option(ok, "GmmGmrOptions::", field, " = ", value, ". Violated constraint: ", constraint);
   };
   check(classification_components >= 1, "classification_components", classification_components,
         "classification_components >= 1");
@@ -62,7 +61,7 @@ void GmmGmrOptions::validate() const {
   check(num_points >= 2, "num_points", num_points, "num_points >= 2");
   check(std::isfinite(min_points_per_component) && min_points_per_component >= 1,
         "min_points_per_component", min_points_per_component, "min_points_per_component >= 1");
-  check(threads >= 0, "threads", threads, "threads >= 0");
+  check(threads >= 0 && threads <= kMaxThreads, "threads", threads, "0 <= threads <= 1024");
   em.validate();
 }
 

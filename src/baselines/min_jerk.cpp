@@ -101,30 +101,29 @@ DofMask min_jerk_dofs() {
 }
 
 void MinJerkOptions::validate() const {
-  check_argument(std::isfinite(damping) && damping >= 0, "MinJerkOptions::damping = ", damping,
-                 ". Violated constraint: damping >= 0");
-  check_argument(iterations_per_waypoint >= 1,
-                 "MinJerkOptions::iterations_per_waypoint = ", iterations_per_waypoint,
-                 ". Violated constraint: iterations_per_waypoint >= 1");
-  check_argument(std::isfinite(path_tolerance) && path_tolerance > 0,
-                 "MinJerkOptions::path_tolerance = ", path_tolerance,
-                 ". Violated constraint: path_tolerance > 0");
-  check_argument(final_iterations >= 1, "MinJerkOptions::final_iterations = ", final_iterations,
-                 ". Violated constraint: final_iterations >= 1");
-  check_argument(std::isfinite(final_tolerance) && final_tolerance > 0,
-                 "MinJerkOptions::final_tolerance = ", final_tolerance,
-                 ". Violated constraint: final_tolerance > 0");
-  check_argument(std::isfinite(goal_tolerance) && goal_tolerance >= final_tolerance,
-                 "MinJerkOptions::goal_tolerance = ", goal_tolerance,
-                 ". Violated constraint: goal_tolerance >= final_tolerance (", final_tolerance,
-                 ")");
-  check_argument(std::isfinite(max_step) && max_step > 0, "MinJerkOptions::max_step = ", max_step,
-                 ". Violated constraint: max_step > 0");
-  check_argument(std::isfinite(null_space_gain) && null_space_gain >= 0 && null_space_gain <= 1,
-                 "MinJerkOptions::null_space_gain = ", null_space_gain,
-                 ". Violated constraint: 0 <= null_space_gain <= 1");
-  check_argument(std::any_of(movable.begin(), movable.end(), [](bool m) { return m; }),
-                 "MinJerkOptions::movable has no DoF. Violated constraint: at least one DoF moves");
+  check_option(std::isfinite(damping) && damping >= 0, "MinJerkOptions::damping = ", damping,
+               ". Violated constraint: damping >= 0");
+  check_option(iterations_per_waypoint >= 1,
+               "MinJerkOptions::iterations_per_waypoint = ", iterations_per_waypoint,
+               ". Violated constraint: iterations_per_waypoint >= 1");
+  check_option(std::isfinite(path_tolerance) && path_tolerance > 0,
+               "MinJerkOptions::path_tolerance = ", path_tolerance,
+               ". Violated constraint: path_tolerance > 0");
+  check_option(final_iterations >= 1, "MinJerkOptions::final_iterations = ", final_iterations,
+               ". Violated constraint: final_iterations >= 1");
+  check_option(std::isfinite(final_tolerance) && final_tolerance > 0,
+               "MinJerkOptions::final_tolerance = ", final_tolerance,
+               ". Violated constraint: final_tolerance > 0");
+  check_option(std::isfinite(goal_tolerance) && goal_tolerance >= final_tolerance,
+               "MinJerkOptions::goal_tolerance = ", goal_tolerance,
+               ". Violated constraint: goal_tolerance >= final_tolerance (", final_tolerance, ")");
+  check_option(std::isfinite(max_step) && max_step > 0, "MinJerkOptions::max_step = ", max_step,
+               ". Violated constraint: max_step > 0");
+  check_option(std::isfinite(null_space_gain) && null_space_gain >= 0 && null_space_gain <= 1,
+               "MinJerkOptions::null_space_gain = ", null_space_gain,
+               ". Violated constraint: 0 <= null_space_gain <= 1");
+  check_option(std::any_of(movable.begin(), movable.end(), [](bool m) { return m; }),
+               "MinJerkOptions::movable has no DoF. Violated constraint: at least one DoF moves");
 }
 
 Matrix min_jerk_palm_path(const Vector3& from, const Vector3& to, int num_waypoints) {

@@ -33,13 +33,13 @@ std::vector<TrainingMotion> training_motions(const std::vector<LoadedPair>& pair
 }
 
 void NearestNeighbourOptions::validate() const {
-  check_argument(std::isfinite(partner_weight) && partner_weight >= 0,
-                 "NearestNeighbourOptions::partner_weight = ", partner_weight,
-                 ". Violated constraint: partner_weight >= 0");
-  check_argument(std::isfinite(goal_tolerance) && goal_tolerance >= goal_set.tolerance,
-                 "NearestNeighbourOptions::goal_tolerance = ", goal_tolerance,
-                 ". Violated constraint: goal_tolerance >= goal_set.tolerance (",
-                 goal_set.tolerance, ")");
+  check_option(std::isfinite(partner_weight) && partner_weight >= 0,
+               "NearestNeighbourOptions::partner_weight = ", partner_weight,
+               ". Violated constraint: partner_weight >= 0");
+  check_option(std::isfinite(goal_tolerance) && goal_tolerance >= goal_set.tolerance,
+               "NearestNeighbourOptions::goal_tolerance = ", goal_tolerance,
+               ". Violated constraint: goal_tolerance >= goal_set.tolerance (", goal_set.tolerance,
+               ")");
   goal_set.validate();
 }
 

@@ -118,12 +118,18 @@ struct TaskOutput {
 
 /// Refuses an output folder that cannot be used, before any work.
 void check_output(const std::string& out_dir, bool force) {
-  check_input(!out_dir.empty(), "-o: empty output folder, expected a folder name");
+  check_output_folder(out_dir);
   const fs::path out(out_dir);
-  if (!fs::exists(out)) return;
+  std::error_code ec;
+  if (!fs::exists(out, ec)) return;
   check_input(force, out_dir,
               ": exists, expected a new output folder (or --force to overwrite it)");
-  check_input(fs::is_directory(out), out_dir, ": exists and is not a folder, expected a folder");
+  // --force replaces files by files and folders by folders, never one by the other.
+  for (const char* folder : {"predictions", "plots"}) check_output_folder((out / folder).string());
+  for (const char* file :
+       {"scores.csv", "report.md", "weights-noreplan.json", "weights-replan.json"}) {
+    check_output_file((out / file).string());
+  }
 }
 
 void prepare_output(const std::string& out_dir, bool force) {
@@ -134,20 +140,23 @@ void prepare_output(const std::string& out_dir, bool force) {
     fs::remove_all(out / "predictions");
     fs::remove_all(out / "plots");
   }
-  fs::create_directories(out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  check_input(!ec, out_dir, ": cannot create the folder (", ec.message(), ")");
 }
 
 }  // namespace
 
 void ExperimentOptions::validate() const {
-  check_input(runs >= 1, "--runs: ", runs, ", expected at least 1");
-  check_input(threads >= 0, "--threads: ", threads, ", expected 0 (all cores) or more");
-  check_input(samples >= 1, "--samples: ", samples, ", expected at least 1");
+  check_option(runs >= 1, "--runs: ", runs, ", expected at least 1");
+  check_option(threads >= 0 && threads <= kMaxThreads, "--threads: ", threads,
+               ", expected 0 (all cores) to ", kMaxThreads);
+  check_option(samples >= 1, "--samples: ", samples, ", expected at least 1");
   parse_regularizer(regularizer);
-  check_input(max_iterations >= 1, "--iterations: ", max_iterations, ", expected at least 1");
-  check_input(replan_iterations >= 0, "--replan-iterations: ", replan_iterations,
-              ", expected 0 (same as --iterations) or more");
-  check_input(plot_motions >= 0, "plot_motions: ", plot_motions, ", expected 0 or more");
+  check_option(max_iterations >= 1, "--iterations: ", max_iterations, ", expected at least 1");
+  check_option(replan_iterations >= 0, "--replan-iterations: ", replan_iterations,
+               ", expected 0 (same as --iterations) or more");
+  check_option(plot_motions >= 0, "plot_motions: ", plot_motions, ", expected 0 or more");
   parse_methods(methods);
 }
 

@@ -57,12 +57,12 @@ void stencil_sums(const double* p, Index stride, Index n, double out[4]) {
 }  // namespace
 
 void FeatureSetOptions::validate() const {
-  check_input(std::isfinite(obstacle_clearance) && obstacle_clearance > 0,
-              "FeatureSetOptions.obstacle_clearance: found ", obstacle_clearance,
-              ", expected a finite clearance > 0 (metres)");
-  check_input(smoothness || distance || posture || obstacle,
-              "FeatureSetOptions: found all feature groups disabled, expected at least one of "
-              "smoothness, distance, posture, obstacle");
+  check_option(std::isfinite(obstacle_clearance) && obstacle_clearance > 0,
+               "FeatureSetOptions.obstacle_clearance: found ", obstacle_clearance,
+               ", expected a finite clearance > 0 (metres)");
+  check_option(smoothness || distance || posture || obstacle,
+               "FeatureSetOptions: found all feature groups disabled, expected at least one of "
+               "smoothness, distance, posture, obstacle");
 }
 
 const std::vector<std::string>& all_feature_names() {

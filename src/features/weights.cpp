@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "../core/detail/json_input.hpp"
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/input.hpp"
 #include "reachcast/features/feature_set.hpp"
 
 namespace reachcast {
@@ -19,10 +19,11 @@ using Json = nlohmann::ordered_json;
 std::string where(const std::string& source) { return source.empty() ? "weights" : source; }
 
 double read_number(const Json& value, const std::string& file, const std::string& field) {
-  check_input(value.is_number(), file, ": ", field, ": found ", value.dump(),
+  check_input(value.is_number(), file, ": ", excerpt(field), ": found ", detail::shown_json(value),
               ", expected a number");
   const double x = value.get<double>();
-  check_input(std::isfinite(x), file, ": ", field, ": found ", x, ", expected a finite number");
+  check_input(std::isfinite(x), file, ": ", excerpt(field), ": found ", x,
+              ", expected a finite number");
   return x;
 }
 
@@ -48,7 +49,7 @@ Vector FeatureWeights::effective_weights(const FeatureSet& set, WeightMatch* rep
   if (report) *report = {};
   for (const auto& [name, value] : weights) {
     check_input(std::find(all.begin(), all.end(), name) != all.end(), where(source),
-                ": weights: found unknown feature '", name,
+                ": weights: found unknown feature '", excerpt(name),
                 "', expected names such as smoothness/config_length, distance/wrist-elbow, "
                 "posture/rElbowZ, obstacle/penetration");
     if (report && std::find(names.begin(), names.end(), name) == names.end()) {
@@ -68,7 +69,7 @@ Vector FeatureWeights::effective_weights(const FeatureSet& set, WeightMatch* rep
       check_input(j >= 0 || it->second == 0.0, where(source),
                   ": normalization.scale: found no "
                   "scale for '",
-                  names[k], "' (weight ", it->second,
+                  excerpt(names[k]), "' (weight ", it->second,
                   "), expected a scale for every weighted feature in mode ",
                   to_string(normalization.mode));
       scale = j >= 0 ? normalization.scale[j] : 0.0;
@@ -90,15 +91,11 @@ FeatureWeights FeatureWeights::from_vector(const FeatureSet& set,
 }
 
 FeatureWeights load_weights(const std::string& path) {
-  std::ifstream in(path);
-  check_input(bool(in), path, ": cannot open the weights file, expected a readable JSON file");
-  Json doc;
-  try {
-    doc = Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError(
-        detail::concat(path, ": not valid JSON (byte ", e.byte, "), expected a weights object"));
-  }
+  return parse_weights(read_input_file(path, "weights JSON", {kMaxJsonBytes}), path);
+}
+
+FeatureWeights parse_weights(const std::string& text, const std::string& path) {
+  const Json doc = detail::parse_json_input<Json>(text, path);
   check_input(doc.is_object(), path, ": found a JSON ", doc.type_name(),
               ", expected an object with a 'weights' member");
   check_input(doc.contains("weights"), path,
@@ -107,21 +104,21 @@ FeatureWeights load_weights(const std::string& path) {
   fw.source = path;
   std::vector<std::string> names;
   std::vector<double> values;
-  read_named_numbers(doc["weights"], path, "weights", &names, &values);
+  read_named_numbers(doc.at("weights"), path, "weights", &names, &values);
   for (size_t k = 0; k < names.size(); ++k) fw.weights[names[k]] = values[k];
 
   if (doc.contains("normalization")) {
-    const Json& n = doc["normalization"];
-    check_input(n.is_object(), path, ": normalization: found ", n.type_name(),
+    const Json& n = doc.at("normalization");
+    check_input(n.is_object(), path, ": normalization: found ", detail::shown_json(n),
                 ", expected an object {mode, scale}");
     auto& norm = fw.normalization;
-    check_input(n.contains("mode") && n["mode"].is_string(), path,
+    check_input(n.contains("mode") && n.at("mode").is_string(), path,
                 ": normalization.mode: missing or not a string, expected none, range or fixed");
-    norm.mode =
-        parse_normalization_mode(n["mode"].get<std::string>(), path + ": normalization.mode");
+    norm.mode = parse_normalization_mode(excerpt(n.at("mode").get<std::string>()),
+                                         path + ": normalization.mode");
     if (n.contains("scale")) {
       std::vector<double> scale;
-      read_named_numbers(n["scale"], path, "normalization.scale", &norm.names, &scale);
+      read_named_numbers(n.at("scale"), path, "normalization.scale", &norm.names, &scale);
       norm.scale = Eigen::Map<const Vector>(scale.data(), Index(scale.size()));
     } else {
       check_input(norm.mode == FeatureNormalization::Mode::none, path,
@@ -130,23 +127,23 @@ FeatureWeights load_weights(const std::string& path) {
     }
     norm.offset = Vector::Zero(norm.scale.size());
     if (n.contains("offset")) {
-      const Json& off = n["offset"];
+      const Json& off = n.at("offset");
       check_input(off.is_object(), path, ": normalization.offset: found ", off.type_name(),
                   ", expected an object mapping feature names to numbers");
       for (const auto& [name, value] : off.items()) {
         const int j = norm.find(name);
-        check_input(j >= 0, path, ": normalization.offset.", name,
+        check_input(j >= 0, path, ": normalization.offset.", excerpt(name),
                     ": found a name without a scale, expected names of normalization.scale");
         norm.offset[j] = read_number(value, path, "normalization.offset." + name);
       }
     }
     if (n.contains("zero_range")) {
-      const Json& z = n["zero_range"];
+      const Json& z = n.at("zero_range");
       check_input(z.is_array(), path, ": normalization.zero_range: found ", z.type_name(),
                   ", expected an array of feature names");
       for (const auto& e : z) {
-        check_input(e.is_string(), path, ": normalization.zero_range: found ", e.dump(),
-                    ", expected a feature name");
+        check_input(e.is_string(), path, ": normalization.zero_range: found ",
+                    detail::shown_json(e), ", expected a feature name");
         norm.zero_range.push_back(e.get<std::string>());
       }
     }
@@ -158,7 +155,6 @@ FeatureWeights load_weights(const std::string& path) {
 }
 
 void save_weights(const FeatureWeights& weights, const std::string& path) {
-  namespace fs = std::filesystem;
   Json doc = Json::object();
   Json& w = doc["weights"] = Json::object();
   for (const auto& [name, value] : weights.weights) w[name] = value;
@@ -166,7 +162,7 @@ void save_weights(const FeatureWeights& weights, const std::string& path) {
   check_argument(norm.scale.size() == Index(norm.names.size()), "save_weights: normalization has ",
                  norm.names.size(), " names and ", norm.scale.size(), " scales");
   Json& n = doc["normalization"] = Json::object();
-  n["mode"] = to_string(norm.mode);
+  n.at("mode") = to_string(norm.mode);
   Json& scale = n["scale"] = Json::object();
   for (size_t k = 0; k < norm.names.size(); ++k) scale[norm.names[k]] = norm.scale[Index(k)];
   if (norm.offset.size() == norm.scale.size() && norm.offset.size() > 0 &&
@@ -186,30 +182,7 @@ void save_weights(const FeatureWeights& weights, const std::string& path) {
     }
   }
 
-  const fs::path target(path);
-  fs::path tmp = target;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp);
-    check_input(bool(out), path, ": cannot write the temporary file ", tmp.string(),
-                ", expected a writable folder");
-    out << doc.dump(2) << '\n';
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      throw InputError(
-          detail::concat(path, ": writing ", tmp.string(), " failed, expected a writable folder"));
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw InputError(detail::concat(path, ": cannot rename ", tmp.string(), " (", ec.message(),
-                                    "), expected a writable folder"));
-  }
+  write_file_atomically(path, doc.dump(2) + "\n");
 }
 
 }  // namespace reachcast

@@ -2,12 +2,10 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <system_error>
 
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/input.hpp"
 
 namespace reachcast {
 
@@ -44,11 +42,11 @@ std::vector<std::string_view> split(std::string_view line, char delimiter) {
 }  // namespace
 
 void CsvReadOptions::validate() const {
-  check_argument(delimiter != '\n' && delimiter != '\r' && delimiter != '.' && delimiter != '-',
-                 "CsvReadOptions::delimiter = '", delimiter,
-                 "': must not be a line break or a character of a number");
-  check_argument(expected_columns >= 0, "CsvReadOptions::expected_columns = ", expected_columns,
-                 ": must be ≥ 0 (0 accepts any count)");
+  check_option(delimiter != '\n' && delimiter != '\r' && delimiter != '.' && delimiter != '-',
+               "CsvReadOptions::delimiter = '", delimiter,
+               "': must not be a line break or a character of a number");
+  check_option(expected_columns >= 0, "CsvReadOptions::expected_columns = ", expected_columns,
+               ": must be ≥ 0 (0 accepts any count)");
 }
 
 int CsvTable::column(std::string_view name) const {
@@ -79,13 +77,15 @@ CsvTable parse_csv(std::string_view text,
     const std::string_view line = text.substr(position, end - position);
     position = end + 1;
     ++line_number;
+    check_input(line.size() <= kMaxLineBytes, source, ":", line_number,
+                ": line longer than the limit of ", kMaxLineBytes, " bytes");
     if (trim(line).empty()) continue;
 
     const auto fields = split(line, options.delimiter);
     double first = 0;
     if (table.lines.empty() && table.header.empty() && options.allow_header &&
         !parse_number(fields[0], &first)) {
-      for (const auto& f : fields) table.header.emplace_back(f);
+      for (const auto& f : fields) table.header.emplace_back(excerpt(f));
       check_input(columns == 0 || Index(fields.size()) == columns, source, ":", line_number,
                   ": the header has ", fields.size(), " columns, expected ", columns);
       columns = Index(fields.size());
@@ -114,8 +114,9 @@ CsvTable parse_csv(std::string_view text,
             i < table.header.size() ? detail::concat(" (", table.header[i], ")") : std::string();
         throw InputError(detail::concat(source, ":", line_number, ":", i + 1, ": expected a ",
                                         number ? "finite " : "", "number", name, ", found ",
-                                        fields[i].empty() ? std::string("an empty field")
-                                                          : detail::concat("'", fields[i], "'")));
+                                        fields[i].empty()
+                                            ? std::string("an empty field")
+                                            : detail::concat("'", excerpt(fields[i]), "'")));
       }
       values.push_back(value);
     }
@@ -134,24 +135,8 @@ CsvTable read_csv(const std::string& path, const CsvReadOptions& options) {
   return parse_csv(read_text_file(path), path, options);
 }
 
-CsvTable read_numeric_file(const std::string& path, int columns, std::string_view format) {
-  const std::string text = read_text_file(path);
-  check_input(text.find_first_not_of(" \t\r\n") != std::string::npos, path,
-              ": empty file (expected rows of ", columns, " comma-separated numbers, the ", format,
-              " format)");
-  CsvReadOptions options;
-  options.expected_columns = columns;
-  options.allow_header = false;
-  return parse_csv(text, path, options);
-}
-
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  check_input(bool(in), path, ": cannot open the file (", std::strerror(errno), ")");
-  std::ostringstream text;
-  text << in.rdbuf();
-  check_input(!in.bad(), path, ": cannot read the file");
-  return std::move(text).str();
+  return read_input_file(path, "CSV", {kMaxRecordingBytes, kMaxLineBytes});
 }
 
 std::string format_number(double value) {

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/input.hpp"
 #include "reachcast/io/csv.hpp"
 #include "reachcast/model/kinematics.hpp"
 
@@ -99,25 +100,54 @@ bool solve_stage(const HumanModel& model,
   return std::sqrt(cost) < options.tolerance;
 }
 
+void check_rate(double rate, const std::string& source) {
+  check_input(rate >= 1.0 / kMaxTimeStep && rate <= 1.0 / kMinTimeStep, source, ": frame rate ",
+              rate, " Hz, expected a value in [", 1.0 / kMaxTimeStep, ", ", 1.0 / kMinTimeStep,
+              "] Hz");
+}
+
 }  // namespace
 
 void FitOptions::validate() const {
-  check_argument(torso.allFinite(), "FitOptions::torso = (", torso.transpose(),
-                 "): must be finite");
-  check_argument(shoulder_offset.allFinite(), "FitOptions::shoulder_offset = (",
-                 shoulder_offset.transpose(), "): must be finite");
-  check_argument(std::isfinite(yaw), "FitOptions::yaw = ", yaw, ": must be finite");
-  check_argument(max_iterations >= 1, "FitOptions::max_iterations = ", max_iterations,
-                 ": must be >= 1");
-  check_argument(tolerance > 0, "FitOptions::tolerance = ", tolerance, ": must be > 0");
+  check_option(torso.allFinite(), "FitOptions::torso = (", torso.transpose(), "): must be finite");
+  check_option(shoulder_offset.allFinite(), "FitOptions::shoulder_offset = (",
+               shoulder_offset.transpose(), "): must be finite");
+  check_option(std::isfinite(yaw), "FitOptions::yaw = ", yaw, ": must be finite");
+  check_option(max_iterations >= 1, "FitOptions::max_iterations = ", max_iterations,
+               ": must be >= 1");
+  check_option(tolerance > 0, "FitOptions::tolerance = ", tolerance, ": must be > 0");
 }
 
 JointCentreRecording read_joint_centre_csv(const std::string& path, double rate) {
-  check_input(rate > 0 && std::isfinite(rate), path, ": frame rate ", rate,
-              " Hz (expected a positive number)");
-  const CsvTable table = read_numeric_file(path, 12, "joint-centre");
+  check_rate(rate, path);
+  return parse_joint_centre_csv(
+      read_input_file(path, "joint-centre CSV", {kMaxRecordingBytes, kMaxLineBytes}), path, rate);
+}
+
+JointCentreRecording parse_joint_centre_csv(std::string_view text,
+                                            const std::string& source,
+                                            double rate) {
+  check_rate(rate, source);
+  check_input(
+      text.find_first_not_of(" \t\r\n") != std::string_view::npos, source,
+      ": empty file (expected rows of 12 comma-separated numbers, the joint-centre format)");
+  CsvReadOptions csv;
+  csv.expected_columns = 12;
+  csv.allow_header = false;
+  const CsvTable table = parse_csv(text, source, csv);
+  check_input(table.num_rows() >= 2, table.where(0), ": ", table.num_rows(),
+              " frame, expected at least 2 (a motion needs a start and an end)");
+  static constexpr const char* kPoints[] = {"shoulder", "elbow", "wrist", "marker"};
+  for (Index f = 0; f < table.num_rows(); ++f) {
+    for (Index c = 0; c < 12; ++c) {
+      const double v = table.values(f, c);
+      check_input(std::abs(v) <= kMaxCoordinate, table.where(f), ":", c + 1, ": ", kPoints[c / 3],
+                  " ", "xyz"[c % 3], " = ", v, ", expected a value in [-", kMaxCoordinate, ", ",
+                  kMaxCoordinate, "] (m)");
+    }
+  }
   JointCentreRecording r;
-  r.path = path;
+  r.path = source;
   r.rate = rate;
   r.points = table.values.transpose();
   r.time.resize(size_t(table.num_rows()));

@@ -10,6 +10,7 @@
 
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/input.hpp"
 #include "reachcast/io/csv.hpp"
 #include "reachcast/model/kinematics.hpp"
 
@@ -107,15 +108,14 @@ std::array<double, 3> other_euler_branch(const std::array<double, 3>& v, bool pr
 }
 
 void RecordingOptions::validate() const {
-  check_argument(jump_threshold > 0, "RecordingOptions::jump_threshold = ", jump_threshold,
-                 ": must be > 0");
-  check_argument(wrist_jump_threshold > 0,
-                 "RecordingOptions::wrist_jump_threshold = ", wrist_jump_threshold,
-                 ": must be > 0");
-  check_argument(unwrap || !repair_euler,
-                 "RecordingOptions::repair_euler = true with unwrap = false: "
-                 "the repair chooses "
-                 "among 2π shifts, so it needs unwrap = true");
+  check_option(jump_threshold > 0, "RecordingOptions::jump_threshold = ", jump_threshold,
+               ": must be > 0");
+  check_option(wrist_jump_threshold > 0,
+               "RecordingOptions::wrist_jump_threshold = ", wrist_jump_threshold, ": must be > 0");
+  check_option(unwrap || !repair_euler,
+               "RecordingOptions::repair_euler = true with unwrap = false: "
+               "the repair chooses "
+               "among 2π shifts, so it needs unwrap = true");
 }
 
 int RecordingReport::repairs() const {
@@ -230,23 +230,54 @@ void clean_recording(Recording* recording, const RecordingOptions& options) {
 
 Recording read_configuration_csv(const std::string& path, const RecordingOptions& options) {
   options.validate();
-  const CsvTable table = read_numeric_file(path, kRecordingColumns, "configuration");
-  Recording r;
-  r.path = path;
+  return parse_configuration_csv(
+      read_input_file(path, "configuration CSV", {kMaxRecordingBytes, kMaxLineBytes}), path,
+      options);
+}
+
+Recording parse_configuration_csv(std::string_view text,
+                                  const std::string& source,
+                                  const RecordingOptions& options) {
+  options.validate();
+  check_input(text.find_first_not_of(" \t\r\n") != std::string_view::npos, source,
+              ": empty file (expected rows of ", kRecordingColumns,
+              " comma-separated numbers, the configuration format)");
+  CsvReadOptions csv;
+  csv.expected_columns = kRecordingColumns;
+  csv.allow_header = false;
+  const CsvTable table = parse_csv(text, source, csv);
   const Index frames = table.num_rows();
+  check_input(frames >= 2, table.where(0), ": ", frames,
+              " frame, expected at least 2 (a motion needs a start and an end)");
+  Recording r;
+  r.path = source;
   r.time.resize(size_t(frames));
   r.positions.resize(kNumDof, frames);
+  std::array<int, kRecordingColumns> dof_of_column;
+  dof_of_column.fill(-1);
   const auto& columns = dof_csv_columns();
+  for (int i = 0; i < kNumDof; ++i) dof_of_column[size_t(columns[size_t(i)])] = i;
   for (Index f = 0; f < frames; ++f) {
     const double dt = table.values(f, 0);
     if (f > 0) {
-      check_input(dt > 0, table.where(f),
-                  ":1: time step must be positive after the first row, found ", dt,
-                  " (the first field is seconds since the previous frame)");
+      check_input(dt >= kMinTimeStep && dt <= kMaxTimeStep, table.where(f), ":1: time step ", dt,
+                  " s, expected a value in [", kMinTimeStep, ", ", kMaxTimeStep,
+                  "] after the first row (seconds since the previous frame)");
       r.time[size_t(f)] = r.time[size_t(f) - 1] + dt;
+    }
+    for (int c = 1; c < kRecordingColumns; ++c) {
+      const double v = table.values(f, c);
+      if (std::abs(v) <= kMaxCoordinate) continue;
+      const int d = dof_of_column[size_t(c)];
+      throw InputError(detail::concat(
+          table.where(f), ":", c + 1, ": ",
+          d >= 0 ? std::string(dof_names()[size_t(d)]) : detail::concat("column ", c), " = ", v,
+          ", expected a value in [-", kMaxCoordinate, ", ", kMaxCoordinate, "] (m or rad)"));
     }
     for (int i = 0; i < kNumDof; ++i) r.positions(i, f) = table.values(f, columns[size_t(i)]);
   }
+  check_input(std::isfinite(r.duration()), source, ": duration ", r.duration(),
+              " s, expected a finite duration");
   clean_recording(&r, options);
   return r;
 }

@@ -11,14 +11,16 @@
 namespace reachcast {
 
 void CrossValidationOptions::validate() const {
-  check_argument(!regularizers.empty(),
-                 "CrossValidationOptions::regularizers: empty (expected at least one value)");
+  check_option(!regularizers.empty(),
+               "CrossValidationOptions::regularizers: empty (expected at least one value)");
   for (double r : regularizers) {
-    check_argument(std::isfinite(r) && r >= 0, "CrossValidationOptions::regularizers: found ", r,
-                   " (expected finite values ≥ 0)");
+    check_option(std::isfinite(r) && r >= 0, "CrossValidationOptions::regularizers: found ", r,
+                 " (expected finite values ≥ 0)");
   }
-  check_argument(folds >= 2, "CrossValidationOptions::folds = ", folds, ": must be ≥ 2");
-  check_argument(threads >= 0, "CrossValidationOptions::threads = ", threads, ": must be ≥ 0");
+  check_option(folds >= 2, "CrossValidationOptions::folds = ", folds, ": must be ≥ 2");
+  check_option(threads >= 0 && threads <= kMaxThreads,
+               "CrossValidationOptions::threads = ", threads, ": must be in [0, ", kMaxThreads,
+               "]");
   ioc.validate();
 }
 

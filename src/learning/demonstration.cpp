@@ -65,18 +65,18 @@ Trajectory interpolate(const Motion& motion, Index n, double t_begin, double t_e
 }  // namespace
 
 void DemonstrationOptions::validate() const {
-  check_argument(num_waypoints >= 2, "DemonstrationOptions::num_waypoints = ", num_waypoints,
-                 ": must be ≥ 2");
-  check_argument(std::isfinite(cut_step) && cut_step > 0,
-                 "DemonstrationOptions::cut_step = ", cut_step,
-                 ": must be a positive number of seconds");
-  check_argument(std::isfinite(min_remaining) && min_remaining > 0,
-                 "DemonstrationOptions::min_remaining = ", min_remaining,
-                 ": must be a positive number of seconds");
-  check_argument(history >= 0, "DemonstrationOptions::history = ", history, ": must be ≥ 0");
-  check_argument(std::isfinite(min_palm_path) && min_palm_path >= 0,
-                 "DemonstrationOptions::min_palm_path = ", min_palm_path,
-                 ": must be a finite length ≥ 0 m");
+  check_option(num_waypoints >= 2, "DemonstrationOptions::num_waypoints = ", num_waypoints,
+               ": must be ≥ 2");
+  check_option(std::isfinite(cut_step) && cut_step > 0,
+               "DemonstrationOptions::cut_step = ", cut_step,
+               ": must be a positive number of seconds");
+  check_option(std::isfinite(min_remaining) && min_remaining > 0,
+               "DemonstrationOptions::min_remaining = ", min_remaining,
+               ": must be a positive number of seconds");
+  check_option(history >= 0, "DemonstrationOptions::history = ", history, ": must be ≥ 0");
+  check_option(std::isfinite(min_palm_path) && min_palm_path >= 0,
+               "DemonstrationOptions::min_palm_path = ", min_palm_path,
+               ": must be a finite length ≥ 0 m");
 }
 
 std::vector<double> demonstration_start_times(double duration,

@@ -158,19 +158,19 @@ std::string owlqn_message(int code) {
 }  // namespace
 
 void IocOptions::validate() const {
-  check_argument(std::isfinite(regularizer) && regularizer >= 0,
-                 "IocOptions::regularizer = ", regularizer, ": must be finite and ≥ 0");
-  check_argument(std::isfinite(upper_bound) && upper_bound > 0,
-                 "IocOptions::upper_bound = ", upper_bound, ": must be finite and > 0");
-  check_argument(std::isfinite(initial_weight), "IocOptions::initial_weight = ", initial_weight,
-                 ": must be finite");
-  check_argument(max_iterations >= 1, "IocOptions::max_iterations = ", max_iterations,
-                 ": must be ≥ 1");
-  check_argument(std::isfinite(tolerance) && tolerance > 0 && tolerance < 1,
-                 "IocOptions::tolerance = ", tolerance, ": must be in (0, 1)");
+  check_option(std::isfinite(regularizer) && regularizer >= 0,
+               "IocOptions::regularizer = ", regularizer, ": must be finite and ≥ 0");
+  check_option(std::isfinite(upper_bound) && upper_bound > 0,
+               "IocOptions::upper_bound = ", upper_bound, ": must be finite and > 0");
+  check_option(std::isfinite(initial_weight), "IocOptions::initial_weight = ", initial_weight,
+               ": must be finite");
+  check_option(max_iterations >= 1, "IocOptions::max_iterations = ", max_iterations,
+               ": must be ≥ 1");
+  check_option(std::isfinite(tolerance) && tolerance > 0 && tolerance < 1,
+               "IocOptions::tolerance = ", tolerance, ": must be in (0, 1)");
   for (const auto& [name, value] : fixed_weights) {
-    check_argument(std::isfinite(value), "IocOptions::fixed_weights[", name, "] = ", value,
-                   ": must be finite");
+    check_option(std::isfinite(value), "IocOptions::fixed_weights[", name, "] = ", value,
+                 ": must be finite");
   }
 }
 

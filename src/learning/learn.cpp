@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/parallel.hpp"
 
 namespace reachcast {
 namespace {
@@ -73,7 +74,8 @@ void LearnOptions::validate() const {
   ioc.validate();
   cross_validation.validate();
   features.validate();
-  check_argument(threads >= 0, "LearnOptions::threads = ", threads, ": must be ≥ 0");
+  check_option(threads >= 0 && threads <= kMaxThreads, "LearnOptions::threads = ", threads,
+               ": must be in [0, ", kMaxThreads, "]");
   parse_regularizer(regularizer);
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/parallel.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/evaluation/dtw.hpp"
 #include "reachcast/evaluation/motion_samples.hpp"
@@ -95,14 +96,14 @@ std::map<std::string, double> default_recovery_weights() {
 }
 
 void RecoveryOptions::validate() const {
-  check_argument(motions >= 1, "RecoveryOptions::motions = ", motions, ": must be ≥ 1");
-  check_argument(samples >= 1, "RecoveryOptions::samples = ", samples, ": must be ≥ 1");
-  check_argument(scale_samples >= 0, "RecoveryOptions::scale_samples = ", scale_samples,
-                 ": must be ≥ 0");
-  check_argument(threads >= 0, "RecoveryOptions::threads = ", threads, ": must be ≥ 0");
-  check_argument(std::isfinite(obstacle_weight) && obstacle_weight >= 0,
-                 "RecoveryOptions::obstacle_weight = ", obstacle_weight,
-                 ": must be finite and ≥ 0");
+  check_option(motions >= 1, "RecoveryOptions::motions = ", motions, ": must be ≥ 1");
+  check_option(samples >= 1, "RecoveryOptions::samples = ", samples, ": must be ≥ 1");
+  check_option(scale_samples >= 0, "RecoveryOptions::scale_samples = ", scale_samples,
+               ": must be ≥ 0");
+  check_option(threads >= 0 && threads <= kMaxThreads, "RecoveryOptions::threads = ", threads,
+               ": must be in [0, ", kMaxThreads, "]");
+  check_option(std::isfinite(obstacle_weight) && obstacle_weight >= 0,
+               "RecoveryOptions::obstacle_weight = ", obstacle_weight, ": must be finite and ≥ 0");
   stomp.validate();
   SamplerOptions s = sampler;
   s.samples = samples;
@@ -111,14 +112,14 @@ void RecoveryOptions::validate() const {
   const FeatureSet features;
   bool positive = false;
   for (const auto& [name, w] : true_weights) {
-    check_input(name != kObstacle, "true weight '", name,
-                "': the obstacle weight is fixed (RecoveryOptions::obstacle_weight), not learned");
+    check_option(name != kObstacle, "true weight '", name,
+                 "': the obstacle weight is fixed (RecoveryOptions::obstacle_weight), not learned");
     features.index(name);  // throws for an unknown name, listing the valid ones
-    check_input(std::isfinite(w) && w >= 0, "true weight '", name, "' = ", w,
-                ": expected a finite number ≥ 0");
+    check_option(std::isfinite(w) && w >= 0, "true weight '", name, "' = ", w,
+                 ": expected a finite number ≥ 0");
     positive = positive || w > 0;
   }
-  check_input(positive, "true weights: none is positive (expected at least one weight > 0)");
+  check_option(positive, "true weights: none is positive (expected at least one weight > 0)");
 }
 
 const char* to_string(RecoveryResult::Status status) {

@@ -136,23 +136,23 @@ const char* to_string(SamplerResult::Status status) {
 }
 
 void SamplerOptions::validate() const {
-  check_argument(samples >= 1, "SamplerOptions::samples = ", samples, ": must be ≥ 1");
-  check_argument(std::isfinite(sigma) && sigma > 0, "SamplerOptions::sigma = ", sigma,
-                 ": must be a positive number");
-  check_argument(free_offset >= -1, "SamplerOptions::free_offset = ", free_offset,
-                 ": must be ≥ 0, or −1 for N");
-  check_argument(std::isfinite(penetration_tolerance) && penetration_tolerance >= 0,
-                 "SamplerOptions::penetration_tolerance = ", penetration_tolerance,
-                 ": must be a length ≥ 0 m");
-  check_argument(max_attempts >= 1, "SamplerOptions::max_attempts = ", max_attempts,
-                 ": must be ≥ 1");
-  check_argument(threads >= 0, "SamplerOptions::threads = ", threads, ": must be ≥ 0");
-  check_argument(std::any_of(moving.begin(), moving.end(), [](bool b) { return b; }),
-                 "SamplerOptions::moving: no DoF may move (expected at least one)");
+  check_option(samples >= 1, "SamplerOptions::samples = ", samples, ": must be ≥ 1");
+  check_option(std::isfinite(sigma) && sigma > 0, "SamplerOptions::sigma = ", sigma,
+               ": must be a positive number");
+  check_option(free_offset >= -1, "SamplerOptions::free_offset = ", free_offset,
+               ": must be ≥ 0, or −1 for N");
+  check_option(std::isfinite(penetration_tolerance) && penetration_tolerance >= 0,
+               "SamplerOptions::penetration_tolerance = ", penetration_tolerance,
+               ": must be a length ≥ 0 m");
+  check_option(max_attempts >= 1, "SamplerOptions::max_attempts = ", max_attempts, ": must be ≥ 1");
+  check_option(threads >= 0 && threads <= kMaxThreads, "SamplerOptions::threads = ", threads,
+               ": must be in [0, ", kMaxThreads, "]");
+  check_option(std::any_of(moving.begin(), moving.end(), [](bool b) { return b; }),
+               "SamplerOptions::moving: no DoF may move (expected at least one)");
   goal_set.validate();
-  check_argument(goal_set.tolerance <= kMaxGoalTolerance,
-                 "SamplerOptions::goal_set.tolerance = ", goal_set.tolerance, " m: must be ≤ ",
-                 kMaxGoalTolerance, " m (samples must end on the goal)");
+  check_option(goal_set.tolerance <= kMaxGoalTolerance,
+               "SamplerOptions::goal_set.tolerance = ", goal_set.tolerance, " m: must be ≤ ",
+               kMaxGoalTolerance, " m (samples must end on the goal)");
 }
 
 SamplingCounts& SamplingCounts::operator+=(const SamplingCounts& other) {

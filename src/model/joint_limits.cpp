@@ -1,14 +1,14 @@
 #include "reachcast/model/joint_limits.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <numbers>
 
 #include <nlohmann/json.hpp>
 
+#include "../core/detail/json_input.hpp"
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/input.hpp"
 #include "reachcast/model/human_model.hpp"
 
 namespace reachcast {
@@ -23,8 +23,10 @@ double number_field(const nlohmann::json& object,
   check_input(object.contains(key), path, ": field '", dof, ".", key,
               "' is missing (expected a number)");
   const auto& v = object.at(key);
-  check_input(v.is_number() && std::isfinite(v.get<double>()), path, ": field '", dof, ".", key,
-              "': expected a finite number, found ", v.dump());
+  check_input(v.is_number() && std::isfinite(v.get<double>()) &&
+                  std::abs(v.get<double>()) <= kMaxCoordinate,
+              path, ": field '", dof, ".", key, "': expected a number in [-", kMaxCoordinate, ", ",
+              kMaxCoordinate, "] (m or rad), found ", detail::shown_json(v));
   return v.get<double>();
 }
 
@@ -36,7 +38,7 @@ bool bool_field(const nlohmann::json& object,
   if (!object.contains(key)) return fallback;
   const auto& v = object.at(key);
   check_input(v.is_boolean(), path, ": field '", dof, ".", key, "': expected true or false, found ",
-              v.dump());
+              detail::shown_json(v));
   return v.get<bool>();
 }
 
@@ -91,34 +93,29 @@ std::string JointLimits::to_json() const {
 }
 
 JointLimits JointLimits::load(const std::string& path) {
-  std::ifstream in(path);
-  check_input(bool(in), path, ": cannot open the joint-limits file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return from_json(text, path);
+  return from_json(read_input_file(path, "joint-limits JSON", {kMaxJsonBytes}), path);
 }
 
 JointLimits JointLimits::from_json(const std::string& text, const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(detail::concat(path, ": not valid JSON at byte ", e.byte,
-                                    " (expected a JSON object keyed by DoF name)"));
-  }
+  const auto j = detail::parse_json_input<nlohmann::json>(text, path);
   check_input(j.is_object(), path, ": expected a JSON object keyed by DoF name, found ",
-              j.type_name());
+              detail::shown_json(j));
   JointLimits limits;
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key() == "source") {
-      check_input(it->is_string(), path, ": field 'source': expected a string, found ", it->dump());
+      check_input(it->is_string(), path, ": field 'source': expected a string, found ",
+                  detail::shown_json(*it));
       limits.source = it->get<std::string>();
     } else if (it.key() == "margin") {
-      check_input(it->is_number(), path, ": field 'margin': expected a number, found ", it->dump());
+      check_input(it->is_number() && std::isfinite(it->get<double>()) && it->get<double>() >= 0 &&
+                      it->get<double>() <= kMaxCoordinate,
+                  path, ": field 'margin': expected a number in [0, ", kMaxCoordinate, "], found ",
+                  detail::shown_json(*it));
       limits.margin = it->get<double>();
     } else {
       bool known = false;
       for (const auto& name : dof_names()) known = known || name == it.key();
-      check_input(known, path, ": field '", it.key(),
+      check_input(known, path, ": field '", excerpt(it.key()),
                   "' is not a DoF name (expected 'source', 'margin' or a DoF such as "
                   "'rShoulderY1')");
     }
@@ -127,9 +124,9 @@ JointLimits JointLimits::from_json(const std::string& text, const std::string& p
     const std::string name(dof_names()[size_t(i)]);
     check_input(j.contains(name), path, ": field '", name,
                 "' is missing (expected {\"lower\": number, \"upper\": number})");
-    const auto& d = j[name];
+    const auto& d = j.at(name);
     check_input(d.is_object(), path, ": field '", name,
-                "': expected an object {\"lower\", \"upper\"}, found ", d.dump());
+                "': expected an object {\"lower\", \"upper\"}, found ", detail::shown_json(d));
     limits.lower[i] = number_field(d, path, name, "lower");
     limits.upper[i] = number_field(d, path, name, "upper");
     limits.bounded[size_t(i)] = bool_field(d, path, name, "bounded", true);

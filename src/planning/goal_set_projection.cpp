@@ -35,19 +35,19 @@ std::string to_string(GoalSetStatus status) {
 }
 
 void GoalSetOptions::validate() const {
-  check_argument(std::isfinite(tolerance) && tolerance > 0,
-                 "GoalSetOptions::tolerance = ", tolerance, ". Violated constraint: tolerance > 0");
-  check_argument(std::isfinite(step_size) && step_size > 0 && step_size <= 1,
-                 "GoalSetOptions::step_size = ", step_size,
-                 ". Violated constraint: 0 < step_size <= 1");
-  check_argument(max_backtracks >= 0, "GoalSetOptions::max_backtracks = ", max_backtracks,
-                 ". Violated constraint: max_backtracks >= 0");
-  check_argument(max_steps >= 0, "GoalSetOptions::max_steps = ", max_steps,
-                 ". Violated constraint: max_steps >= 0");
-  check_argument(std::isfinite(damping) && damping >= 0, "GoalSetOptions::damping = ", damping,
-                 ". Violated constraint: damping >= 0");
-  check_argument(std::isfinite(max_step) && max_step > 0, "GoalSetOptions::max_step = ", max_step,
-                 ". Violated constraint: max_step > 0");
+  check_option(std::isfinite(tolerance) && tolerance > 0, "GoalSetOptions::tolerance = ", tolerance,
+               ". Violated constraint: tolerance > 0");
+  check_option(std::isfinite(step_size) && step_size > 0 && step_size <= 1,
+               "GoalSetOptions::step_size = ", step_size,
+               ". Violated constraint: 0 < step_size <= 1");
+  check_option(max_backtracks >= 0, "GoalSetOptions::max_backtracks = ", max_backtracks,
+               ". Violated constraint: max_backtracks >= 0");
+  check_option(max_steps >= 0, "GoalSetOptions::max_steps = ", max_steps,
+               ". Violated constraint: max_steps >= 0");
+  check_option(std::isfinite(damping) && damping >= 0, "GoalSetOptions::damping = ", damping,
+               ". Violated constraint: damping >= 0");
+  check_option(std::isfinite(max_step) && max_step > 0, "GoalSetOptions::max_step = ", max_step,
+               ". Violated constraint: max_step > 0");
 }
 
 std::string GoalSetResult::brief_report() const {

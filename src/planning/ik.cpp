@@ -31,14 +31,14 @@ std::string to_string(IkStatus status) {
 }
 
 void IkOptions::validate() const {
-  check_argument(std::isfinite(damping) && damping >= 0, "IkOptions::damping = ", damping,
-                 ". Violated constraint: damping >= 0");
-  check_argument(std::isfinite(max_step) && max_step > 0, "IkOptions::max_step = ", max_step,
-                 ". Violated constraint: max_step > 0");
-  check_argument(max_iterations >= 0, "IkOptions::max_iterations = ", max_iterations,
-                 ". Violated constraint: max_iterations >= 0");
-  check_argument(std::isfinite(tolerance) && tolerance > 0, "IkOptions::tolerance = ", tolerance,
-                 ". Violated constraint: tolerance > 0");
+  check_option(std::isfinite(damping) && damping >= 0, "IkOptions::damping = ", damping,
+               ". Violated constraint: damping >= 0");
+  check_option(std::isfinite(max_step) && max_step > 0, "IkOptions::max_step = ", max_step,
+               ". Violated constraint: max_step > 0");
+  check_option(max_iterations >= 0, "IkOptions::max_iterations = ", max_iterations,
+               ". Violated constraint: max_iterations >= 0");
+  check_option(std::isfinite(tolerance) && tolerance > 0, "IkOptions::tolerance = ", tolerance,
+               ". Violated constraint: tolerance > 0");
 }
 
 std::string IkResult::brief_report() const {

@@ -268,12 +268,12 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
 }
 
 void JointLimitProjectionOptions::validate() const {
-  check_argument(std::isfinite(margin) && margin >= 0,
-                 "JointLimitProjectionOptions::margin = ", margin,
-                 ". Violated constraint: margin >= 0 and finite");
-  check_argument(max_iterations >= 0,
-                 "JointLimitProjectionOptions::max_iterations = ", max_iterations,
-                 ". Violated constraint: max_iterations >= 0");
+  check_option(std::isfinite(margin) && margin >= 0,
+               "JointLimitProjectionOptions::margin = ", margin,
+               ". Violated constraint: margin >= 0 and finite");
+  check_option(max_iterations >= 0,
+               "JointLimitProjectionOptions::max_iterations = ", max_iterations,
+               ". Violated constraint: max_iterations >= 0");
 }
 
 std::string JointLimitResult::brief_report() const {

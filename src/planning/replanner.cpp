@@ -11,15 +11,15 @@
 namespace reachcast {
 
 void ReplanOptions::validate() const {
-  check_argument(std::isfinite(step) && step > 0, "ReplanOptions::step = ", step,
-                 ". Violated constraint: step > 0");
-  check_argument(history >= 0, "ReplanOptions::history = ", history,
-                 ". Violated constraint: history >= 0");
-  check_argument(std::isfinite(output_dt) && output_dt > 0 && output_dt <= step,
-                 "ReplanOptions::output_dt = ", output_dt,
-                 ". Violated constraint: 0 < output_dt <= step");
-  check_argument(replan_iterations >= 0, "ReplanOptions::replan_iterations = ", replan_iterations,
-                 ". Violated constraint: replan_iterations >= 0");
+  check_option(std::isfinite(step) && step > 0, "ReplanOptions::step = ", step,
+               ". Violated constraint: step > 0");
+  check_option(history >= 0, "ReplanOptions::history = ", history,
+               ". Violated constraint: history >= 0");
+  check_option(std::isfinite(output_dt) && output_dt > 0 && output_dt <= step,
+               "ReplanOptions::output_dt = ", output_dt,
+               ". Violated constraint: 0 < output_dt <= step");
+  check_option(replan_iterations >= 0, "ReplanOptions::replan_iterations = ", replan_iterations,
+               ". Violated constraint: replan_iterations >= 0");
 }
 
 std::string to_string(ReplanStatus status) {

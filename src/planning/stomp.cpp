@@ -77,8 +77,7 @@ SeedTiming parse_seed_timing(const std::string& text) {
 
 void StompOptions::validate() const {
   auto check = [](bool ok, const char* field, double value, const char* constraint) {
-    check_argument(ok, "StompOptions::", field, " = ", value,
-                   ". Violated constraint: ", constraint);
+    check_option(ok, "StompOptions::", field, " = ", value, ". Violated constraint: ", constraint);
   };
   check(num_waypoints >= 3, "num_waypoints", num_waypoints, "num_waypoints >= 3");
   check(max_iterations >= 0, "max_iterations", max_iterations, "max_iterations >= 0");
@@ -96,7 +95,8 @@ void StompOptions::validate() const {
         convergence_tolerance, "convergence_tolerance >= 0");
   check(std::isfinite(goal_tolerance) && goal_tolerance > 0, "goal_tolerance", goal_tolerance,
         "goal_tolerance > 0");
-  check(num_threads >= 0, "num_threads", num_threads, "num_threads >= 0");
+  check(num_threads >= 0 && num_threads <= kMaxThreads, "num_threads", num_threads,
+        "0 <= num_threads <= 1024");
   goal_set_options.validate();
   limit_options.validate();
   ik.validate();

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
+#include "../core/detail/json_input.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/input.hpp"
 
 namespace reachcast {
 namespace {
@@ -17,12 +18,7 @@ using nlohmann::json;
 
 constexpr const char* kValidShapes = "box, cylinder, sphere, capsule";
 
-// A JSON value as shown in messages: compact, cut if long.
-std::string shown(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
-}
+std::string shown(const json& value) { return detail::shown_json(value); }
 
 // Validates one scene file; every message is "<file>: <field path>: <what was found/expected>".
 class SceneReader {
@@ -44,14 +40,19 @@ class SceneReader {
 
   enum class Sign { any, positive, non_negative };
 
+  // Every number of a scene is a length (m) or an angle (rad), at most kMaxCoordinate in
+  // magnitude.
   double number(const json& value, const std::string& field, Sign sign) const {
-    const char* expected = sign == Sign::positive       ? "expected a positive number"
-                           : sign == Sign::non_negative ? "expected a number >= 0"
-                                                        : "expected a number";
+    const std::string limit = detail::concat(kMaxCoordinate);
+    const std::string expected = sign == Sign::positive ? "expected a number in (0, " + limit + "]"
+                                 : sign == Sign::non_negative
+                                     ? "expected a number in [0, " + limit + "]"
+                                     : "expected a number in [-" + limit + ", " + limit + "]";
     const bool ok = value.is_number() && std::isfinite(value.get<double>()) &&
+                    std::abs(value.get<double>()) <= kMaxCoordinate &&
                     (sign != Sign::positive || value.get<double>() > 0.0) &&
                     (sign != Sign::non_negative || value.get<double>() >= 0.0);
-    if (!ok) fail(field, std::string(expected) + ", found " + shown(value));
+    if (!ok) fail(field, expected + ", found " + shown(value));
     return value.get<double>();
   }
 
@@ -60,9 +61,7 @@ class SceneReader {
         positive ? "expected 3 positive numbers" : "expected an array of 3 numbers";
     const Sign sign = positive ? Sign::positive : Sign::any;
     if (!value.is_array()) fail(field, expected + ", found " + shown(value));
-    if (value.size() != 3) {
-      fail(field, expected + ", found " + std::to_string(value.size()) + " (" + shown(value) + ")");
-    }
+    if (value.size() != 3) fail(field, expected + ", found " + shown(value));
     Vector3 v;
     for (int k = 0; k < 3; ++k) {
       v[k] = number(value[k], field + "[" + std::to_string(k) + "]", sign);
@@ -97,7 +96,8 @@ class SceneReader {
     o.name = name.get<std::string>();
 
     const json& shape = member(item, path, "shape", kValidShapes);
-    const std::string shape_name = shape.is_string() ? shape.get<std::string>() : shown(shape);
+    const std::string shape_name =
+        shape.is_string() ? excerpt(shape.get<std::string>()) : shown(shape);
     std::vector<const char*> keys = {"name", "shape", "xyz", "rpy", "description"};
     if (shape_name == "box") {
       o.shape = ShapeType::box;
@@ -134,8 +134,8 @@ class SceneReader {
       if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
         std::string valid;
         for (const char* k : keys) valid += (valid.empty() ? "" : ", ") + std::string(k);
-        fail(path,
-             "unknown member \"" + it.key() + "\" (valid for a " + shape_name + ": " + valid + ")");
+        fail(path, "unknown member \"" + excerpt(it.key()) + "\" (valid for a " + shape_name +
+                       ": " + valid + ")");
       }
     }
     return o;
@@ -152,6 +152,10 @@ class SceneReader {
       fail("obstacles", "missing (expected \"obstacles\": [{\"name\", \"shape\", ...}, ...])");
     }
     if (!list->is_array()) fail("obstacles", "expected an array, found " + shown(*list));
+    if (list->size() > std::size_t(kMaxObstacles)) {
+      fail("obstacles", detail::concat("found ", list->size(),
+                                       " obstacles, more than the limit of ", kMaxObstacles));
+    }
     std::vector<Obstacle> obstacles;
     std::map<std::string, size_t> seen;
     for (size_t i = 0; i < list->size(); ++i) {
@@ -159,7 +163,7 @@ class SceneReader {
       Obstacle o = obstacle((*list)[i], path);
       auto [it, inserted] = seen.emplace(o.name, i);
       if (!inserted) {
-        fail(path + ".name", "duplicate name \"" + o.name + "\" (also obstacles[" +
+        fail(path + ".name", "duplicate name \"" + excerpt(o.name) + "\" (also obstacles[" +
                                  std::to_string(it->second) + "]); names must be unique");
       }
       obstacles.push_back(std::move(o));
@@ -176,21 +180,12 @@ class SceneReader {
 Scene::Scene(std::vector<Obstacle> obstacles) : obstacles_(std::move(obstacles)) {}
 
 Scene Scene::load(const std::string& path) {
-  std::ifstream in(path);
-  check_input(bool(in), path, ": cannot open the scene file (expected a scene JSON, see ",
-              "docs/formats.md)");
-  json root;
-  try {
-    root = json::parse(in);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line L, column C:
-    // ..."; keep the part after the tag.
-    std::string what = e.what();
-    const auto tag = what.find("] ");
-    if (tag != std::string::npos) what = what.substr(tag + 2);
-    throw InputError(path + ": invalid JSON: " + what);
-  }
-  return Scene(SceneReader(path).read(root));
+  return parse(read_input_file(path, "scene JSON", {kMaxJsonBytes}), path);
+}
+
+Scene Scene::parse(const std::string& text, const std::string& source) {
+  const json root = detail::parse_json_input<json>(text, source);
+  return Scene(SceneReader(source).read(root));
 }
 
 double Scene::signed_distance(const Vector3& point, int skip, int* nearest) const {

@@ -205,7 +205,7 @@ TEST(GmmGmrPredictor, RejectsInvalidInput) {
   EXPECT_THROW(p.classify(train.actives[0], nullptr, 1.5), InputError);
   GmmGmrOptions bad = small_options();
   bad.regression_components = 0;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), OptionError);
 }
 
 TEST(GmmGmrPredictor, TroTrainingMotionsClassifyMostlyCorrectlyFromThirtyPercent) {

@@ -206,7 +206,7 @@ TEST(GmmFit, RejectsInvalidInput) {
   EXPECT_THROW(fit_gaussian_mixture(x, o), InputError);
   EXPECT_THROW(fit_gaussian_mixture(Matrix(2, 0), o), InputError);
   o.num_components = 0;
-  EXPECT_THROW(fit_gaussian_mixture(Matrix::Zero(2, 10), o), std::invalid_argument);
+  EXPECT_THROW(fit_gaussian_mixture(Matrix::Zero(2, 10), o), OptionError);
 }
 
 TEST(Gmr, OneComponentEqualsTheConditionalGaussian) {

@@ -200,10 +200,10 @@ TEST_F(MinJerkTest, RejectsInvalidRequestsAndOptions) {
   EXPECT_THROW(predict_min_jerk(model_, bad), InputError);
   MinJerkOptions options;
   options.damping = -1.0;
-  EXPECT_THROW(predict_min_jerk(model_, request, options), std::invalid_argument);
+  EXPECT_THROW(predict_min_jerk(model_, request, options), OptionError);
   options = {};
   options.goal_tolerance = 0.5 * options.final_tolerance;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
 }
 
 }  // namespace

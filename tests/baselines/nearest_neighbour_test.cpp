@@ -187,11 +187,11 @@ TEST_F(NearestNeighbourTest, RejectsEmptySetsAndExcludingEverything) {
   const NearestNeighbourPredictor predictor(*model_, {m});
   EXPECT_THROW(predictor.nearest(request_for(m), m.name), InputError);
   TrainingMotion broken = m;
-  broken.partner.positions = broken.partner.positions.leftCols(3);
+  broken.partner.positions.conservativeResize(Eigen::NoChange, 3);
   EXPECT_THROW(NearestNeighbourPredictor(*model_, {broken}), InputError);
   NearestNeighbourOptions options;
   options.partner_weight = -1.0;
-  EXPECT_THROW(NearestNeighbourPredictor(*model_, {m}, options), std::invalid_argument);
+  EXPECT_THROW(NearestNeighbourPredictor(*model_, {m}, options), OptionError);
 }
 
 }  // namespace

@@ -307,6 +307,42 @@ TEST(Experiment, OptionsAreValidated) {
   o = ExperimentOptions{};
   o.regularizer = "lots";
   EXPECT_THROW(o.validate(), InputError);
+  o = ExperimentOptions{};
+  o.threads = 1025;
+  EXPECT_THROW(o.validate(), OptionError);
+}
+
+// --force replaces files by files and folders by folders: an output that is a file, or a file
+// where the experiment writes a folder (or the reverse), is refused before any work, untouched.
+TEST(Experiment, ForceNeverReplacesAFileByAFolderOrTheReverse) {
+  const HumanModel model = HumanModel::load_default();
+  const fs::path dir =
+      fs::temp_directory_path() / ("reachcast_force_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  std::ofstream(dir / "file") << "keep\n";
+  ExperimentOptions o;
+  o.force = true;
+  const std::string train = testing::tro_training().string();
+  const auto run = [&](const fs::path& out) {
+    try {
+      run_generalization(train, train, "", model, o, out.string());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no InputError)");
+  };
+  EXPECT_THAT(run(dir / "file"), HasSubstr("exists and is a file"));
+  EXPECT_EQ(slurp(dir / "file"), "keep\n");
+  EXPECT_THAT(run(dir / "file" / "out"), HasSubstr("exists and is not a folder"));
+  std::ofstream(dir / "out" / "predictions") << "keep\n";
+  EXPECT_THAT(run(dir / "out"), HasSubstr("predictions: exists and is a file"));
+  EXPECT_EQ(slurp(dir / "out" / "predictions"), "keep\n");
+  fs::remove(dir / "out" / "predictions");
+  fs::create_directories(dir / "out" / "scores.csv");
+  EXPECT_THAT(run(dir / "out"), HasSubstr("scores.csv: exists and is a folder"));
+  EXPECT_TRUE(fs::is_directory(dir / "out" / "scores.csv"));
+  fs::remove_all(dir);
 }
 
 TEST(Experiment, TestFolderWithoutActiveRecordingsIsAnInputError) {

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <thread>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -17,6 +19,8 @@ namespace reachcast {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 
 // A folder per process and test (tests may run in parallel processes).
 fs::path temp_dir() {
@@ -211,16 +215,76 @@ TEST(Weights, WeightWithoutScaleIsAnInputError) {
   EXPECT_TRUE(fw.effective_weights(set).isZero(0.0));
 }
 
-TEST(Weights, SaveIntoMissingFolderIsAnInputErrorAndLeavesNoFile) {
+TEST(Weights, SaveCreatesMissingFoldersAndLeavesNoTemporaryFile) {
   const FeatureSet set;
   const fs::path file = temp_dir() / "no" / "such" / "dir" / "w.json";
-  EXPECT_NE(error_of([&] { save_weights(sample_weights(set), file.string()); }).find(file.string()),
-            std::string::npos);
-  EXPECT_FALSE(fs::exists(file));
+  fs::remove_all(temp_dir() / "no");
+  save_weights(sample_weights(set), file.string());
+  EXPECT_EQ(load_weights(file.string()).weights, sample_weights(set).weights);
+  EXPECT_EQ(std::distance(fs::directory_iterator(file.parent_path()), fs::directory_iterator()), 1);
   FeatureWeights bad;
   bad.info["x"] = "{broken";
   EXPECT_THROW(save_weights(bad, (temp_dir() / "x.json").string()), InputError);
   EXPECT_FALSE(fs::exists(temp_dir() / "x.json"));
+  EXPECT_THAT(error_of([&] { save_weights(sample_weights(set), temp_dir().string()); }),
+              HasSubstr("exists and is a folder"));
+}
+
+// Two threads saving the same file never share a temporary file: both finish, and the file is
+// one of the two complete versions.
+TEST(Weights, ConcurrentSavesOfTheSameFileBothFinish) {
+  const FeatureSet set;
+  const fs::path file = temp_dir() / "concurrent" / "w.json";
+  FeatureWeights a = sample_weights(set), b = sample_weights(set);
+  b.info["run"] = "2";
+  int failures = 0;
+  int other_failures = 0;
+  std::thread other([&] {
+    for (int i = 0; i < 50; ++i) {
+      try {
+        save_weights(a, file.string());
+      } catch (const InputError&) {
+        ++other_failures;
+      }
+    }
+  });
+  for (int i = 0; i < 50; ++i) {
+    try {
+      save_weights(b, file.string());
+    } catch (const InputError&) {
+      ++failures;
+    }
+  }
+  other.join();
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(other_failures, 0);
+  const FeatureWeights back = load_weights(file.string());
+  EXPECT_EQ(back.weights, a.weights);  // the same in both versions
+  EXPECT_TRUE(back.info.count("run") == 0 || back.info.at("run") == "2");
+  EXPECT_EQ(std::distance(fs::directory_iterator(file.parent_path()), fs::directory_iterator()), 1);
+}
+
+TEST(Weights, InputBeyondTheReadersLimitsIsRefused) {
+  const fs::path dir = temp_dir();
+  auto load_text = [&](const std::string& text) {
+    write_text(dir / "bad.json", text);
+    return error_of([&] { load_weights((dir / "bad.json").string()); });
+  };
+  EXPECT_THAT(load_text(R"({"weights": {"smoothness/config_jerk": 1e400}})"),
+              HasSubstr("out of the range of a double"));
+  EXPECT_THAT(
+      load_text(R"({"weights": )" + std::string(100000, '[') + std::string(100000, ']') + "}"),
+      HasSubstr("nested deeper than the limit of 64 levels"));
+  const std::string m = load_text(R"({"weights": {"smoothness/config_jerk": ")" +
+                                  std::string(1'000'000, 'x') + ""
+}
+}
+");
+    EXPECT_THAT(m, HasSubstr("(1000000 characters)"));
+EXPECT_LT(m.size(), 300u);
+EXPECT_THAT(load_text(R"({"weights": {"smoothness/config_jerk": )" + std::string(1'000'000, '1')),
+            AllOf(HasSubstr("invalid JSON"), ::testing::Not(HasSubstr(std::string(100, '1')))));
+EXPECT_THAT(error_of([&] { load_weights(dir.string()); }), HasSubstr("is a folder"));
 }
 
 }  // namespace

@@ -59,6 +59,14 @@ TEST(ReadJointCentreCsv, ReadsUolaAndRejectsBadInput) {
   EXPECT_THAT(error_of([&] { read_joint_centre_csv(p); }),
               AllOf(HasSubstr(p + ":2:"), HasSubstr("truncated")));
   EXPECT_THAT(error_of([&] { read_joint_centre_csv(p, 0); }), HasSubstr("rate"));
+  EXPECT_THAT(error_of([&] { read_joint_centre_csv(p, 1e300); }), HasSubstr("[1, 1000000] Hz"));
+  p = write("far.csv", good + "1,2,3,4,5,6,7,-101,9,10,11,12\n");
+  EXPECT_THAT(error_of([&] { read_joint_centre_csv(p); }),
+              AllOf(HasSubstr(p + ":2:8: wrist y = -101"), HasSubstr("[-100, 100] (m)")));
+  p = write("one.csv", good);
+  EXPECT_THAT(error_of([&] { read_joint_centre_csv(p); }),
+              AllOf(HasSubstr(p + ":1: 1 frame"), HasSubstr("at least 2")));
+  EXPECT_THAT(error_of([&] { read_joint_centre_csv(dir.string()); }), HasSubstr("is a folder"));
   fs::remove_all(dir);
 }
 

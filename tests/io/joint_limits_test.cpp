@@ -200,6 +200,25 @@ TEST_F(LimitsFile, JsonRoundTripAndBadFields) {
   EXPECT_THAT(bad("{", "["), AllOf(HasSubstr(p), HasSubstr("JSON")));
   EXPECT_THAT(bad("\"bounded\": false", "\"bounded\": 3"), HasSubstr("PelvisTransX.bounded"));
   EXPECT_THROW(JointLimits::load((dir_ / "none.json").string()), InputError);
+  // Values beyond the readers' limits, and input that is not a limits file at all.
+  EXPECT_THAT(
+      bad("\"rElbowZ\": {\n    \"lower\": ", "\"rElbowZ\": {\n    \"lower\": -1e308, \"x\": "),
+      AllOf(HasSubstr("rElbowZ.lower"), HasSubstr("[-100, 100]")));
+  EXPECT_THAT(bad("\"margin\": 0.02", "\"margin\": 1e999"),
+              AllOf(HasSubstr(p), HasSubstr("out of the range of a double")));
+  EXPECT_THAT(bad("\"margin\": 0.02", "\"margin\": -1"), HasSubstr("'margin'"));
+  EXPECT_THAT(bad("\"source\": \"training\"",
+                  "\"source\": " + std::string(100000, '[') + std::string(100000, ']')),
+              AllOf(HasSubstr(p), HasSubstr("nested deeper than the limit")));
+  EXPECT_THAT(
+      bad("\"rElbowX\"", "\"" + std::string(100000, 'q') + "\""),
+      AllOf(HasSubstr("(100000 characters)"), ::testing::Not(HasSubstr(std::string(100, 'q')))));
+  try {
+    JointLimits::load(dir_.string());
+    ADD_FAILURE() << "a folder loaded";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("is a folder"));
+  }
 }
 
 }  // namespace

@@ -92,7 +92,7 @@ TEST(ReadConfigurationCsv, BadInputNamesFileLineAndField) {
   p = dir.file("time.csv", row(0) + "\n" + row(0.01) + "\n" + row(0.0) + "\n");
   EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":3:1:"), HasSubstr("time step")));
   p = dir.file("negative_time.csv", row(0) + "\n" + row(-0.01) + "\n");
-  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":2:1:"), HasSubstr("positive")));
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":2:1:"), HasSubstr("time step")));
   p = dir.file("empty.csv", "");
   EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":"), HasSubstr("empty file")));
   p = dir.file("truncated.csv", row(0) + "\n" + row(0.01) + "\n" + row(0.01, 20));
@@ -100,6 +100,56 @@ TEST(ReadConfigurationCsv, BadInputNamesFileLineAndField) {
                                        HasSubstr("found 20 fields")));
   p = dir.path("missing.csv");
   EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":"), HasSubstr("cannot open")));
+}
+
+// Values valid in form but physically impossible are refused with the allowed range.
+TEST(ReadConfigurationCsv, ImpossibleValuesNameTheFieldAndTheRange) {
+  TempDir dir;
+  const auto read = [](const std::string& p) { return [p] { read_configuration_csv(p); }; };
+  const std::string first = row(0) + "\n";
+  for (const char* dt : {"1e308", "5e-324", "1.5", "0"}) {
+    const std::string p =
+        dir.file("dt.csv", first + row(0.01) + "\n" + row(0.01, 50, 0, dt) + "\n");
+    EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":3:1: time step"), HasSubstr("[1e-06, 1]")))
+        << dt;
+  }
+  std::string p = dir.file("pelvis.csv", first + row(0.01, 50, 1, "1e308") + "\n");
+  EXPECT_THAT(error_of(read(p)),
+              AllOf(HasSubstr(p + ":2:2: PelvisTransX = 1e+308"), HasSubstr("[-100, 100]")));
+  p = dir.file("elbow.csv", first + row(0.01, 50, 21, "-100.5") + "\n");
+  EXPECT_THAT(error_of(read(p)), HasSubstr(p + ":2:22: rElbowZ = -100.5"));
+  p = dir.file("unused.csv", first + row(0.01, 50, 40, "250") + "\n");
+  EXPECT_THAT(error_of(read(p)), HasSubstr(p + ":2:41: column 40 = 250"));
+  p = dir.file("one.csv", first);
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":1: 1 frame"), HasSubstr("at least 2")));
+  // The limits themselves are allowed.
+  p = dir.file("edge.csv",
+               first + row(1.0, 50, 1, "-100") + "\n" + row(1e-6, 50, 21, "100") + "\n");
+  EXPECT_EQ(read_configuration_csv(p).num_frames(), 3);
+}
+
+// A huge field is echoed as an excerpt; a line beyond the limit is refused before parsing.
+TEST(ReadConfigurationCsv, HugeFieldsAreNotEchoed) {
+  TempDir dir;
+  const auto read = [](const std::string& p) { return [p] { read_configuration_csv(p); }; };
+  std::string p = dir.file("long.csv", row(0) + "\n" + row(0.01, 50, 7, std::string(20000, '9')));
+  const std::string m = error_of(read(p));
+  EXPECT_THAT(m, AllOf(HasSubstr(p + ":2:8:"), HasSubstr("(20000 characters)")));
+  EXPECT_LT(m.size(), p.size() + 200);
+  p = dir.file("huge.csv", row(0) + "\n" + row(0.01, 50, 7, std::string(10'000'000, '9')));
+  EXPECT_THAT(error_of(read(p)), AllOf(HasSubstr(p + ":2: line longer than the limit of 64 KiB")));
+  EXPECT_THAT(error_of(read(dir.path())), HasSubstr("is a folder"));
+  EXPECT_THAT(error_of(read("/dev/zero")), HasSubstr("/dev/zero:1: line longer"));
+}
+
+TEST(ReadConfigurationCsv, ParseReadsTextAsReadReadsTheFile) {
+  const fs::path file = testing::tro_training() / "human_one" / "[0235-0413]_human1_.csv";
+  std::ifstream in(file);
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  const Recording parsed = parse_configuration_csv(text, file.string());
+  const Recording read = read_configuration_csv(file.string());
+  EXPECT_EQ(parsed.positions, read.positions);
+  EXPECT_EQ(parsed.time, read.time);
 }
 
 TEST(ReadConfigurationCsv, AcceptsNonZeroFirstStepAndFinalLineWithoutNewline) {
@@ -117,13 +167,13 @@ TEST(ReadConfigurationCsv, AcceptsNonZeroFirstStepAndFinalLineWithoutNewline) {
 TEST(RecordingOptions, ValidateNamesField) {
   RecordingOptions o;
   o.jump_threshold = 0;
-  EXPECT_THROW(o.validate(), std::invalid_argument);
+  EXPECT_THROW(o.validate(), OptionError);
   o = {};
   o.unwrap = false;  // repair_euler still true
   try {
     o.validate();
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const OptionError& e) {
     EXPECT_THAT(e.what(), HasSubstr("repair_euler"));
   }
 }

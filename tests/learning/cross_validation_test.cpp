@@ -111,7 +111,7 @@ TEST(CrossValidationTest, OneGroupIsAStatus) {
   EXPECT_EQ(r.best_index, -1);
   CrossValidationOptions bad;
   bad.regularizers = {-1.0};
-  EXPECT_THROW(cross_validate(data, bad), std::invalid_argument);
+  EXPECT_THROW(cross_validate(data, bad), OptionError);
 }
 
 }  // namespace

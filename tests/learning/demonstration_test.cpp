@@ -54,7 +54,7 @@ TEST(DemonstrationTest, StartTimesFollowTheCutRule) {
   // A motion shorter than min_remaining is still one demonstration (the whole motion).
   EXPECT_EQ(demonstration_start_times(0.71, options).size(), 1u);
   options.cut_step = 0.0;
-  EXPECT_THROW(demonstration_start_times(1.0, options), std::invalid_argument);
+  EXPECT_THROW(demonstration_start_times(1.0, options), OptionError);
 }
 
 TEST(DemonstrationTest, CutsASyntheticRecordingOfKnownDuration) {

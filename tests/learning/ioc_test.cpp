@@ -192,7 +192,7 @@ TEST(IocTest, FixedFeaturesAreNotLearnedAndWeightsFileRoundTrips) {
 
   IocOptions bad;
   bad.tolerance = 0.0;
-  EXPECT_THROW(learn_weights(data, bad), std::invalid_argument);
+  EXPECT_THROW(learn_weights(data, bad), OptionError);
 }
 
 }  // namespace

@@ -102,7 +102,7 @@ TEST(RecoveryTest, InvalidTrueWeightsAreInputErrors) {
   EXPECT_THROW(options.validate(), InputError);
   options = RecoveryOptions{};
   options.motions = 0;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
   EXPECT_NO_THROW(RecoveryOptions{}.validate());
 }
 

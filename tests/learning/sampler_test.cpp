@@ -287,19 +287,19 @@ TEST(SamplerTest2, OptionsAreValidated) {
   SamplerOptions options;
   EXPECT_NO_THROW(options.validate());
   options.goal_set.tolerance = 6e-3;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
   options = SamplerOptions{};
   options.samples = 0;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
   options = SamplerOptions{};
   options.sigma = std::nan("");
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
   options = SamplerOptions{};
   options.moving.fill(false);
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
   options = SamplerOptions{};
   options.penetration_tolerance = -1e-3;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
 }
 
 }  // namespace

@@ -247,7 +247,7 @@ TEST(GoalSetProjection, ValidatesOptionsAndMetric) {
   const HumanModel model = HumanModel::load_default();
   GoalSetOptions bad;
   bad.step_size = 0;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), OptionError);
   EXPECT_THROW(GoalSetProjection(
                    model, TrajectoryMetric(10, SmoothnessOrder::acceleration, EndCondition::fixed)),
                std::invalid_argument);

@@ -168,7 +168,7 @@ TEST(Ik, StraightLineSeed) {
 TEST(Ik, ValidatesOptions) {
   IkOptions options;
   options.tolerance = 0;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
 }
 
 }  // namespace

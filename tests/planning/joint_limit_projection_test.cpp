@@ -247,7 +247,7 @@ TEST(JointLimitProjection, ReportsInfeasibleLimitsAndValidatesOptions) {
   EXPECT_EQ(r.status, JointLimitStatus::infeasible);
   EXPECT_FALSE(r.usable());
   EXPECT_NE(r.brief_report().find("infeasible"), std::string::npos);
-  EXPECT_THROW(JointLimitProjectionOptions({-1.0, 0}).validate(), std::invalid_argument);
+  EXPECT_THROW(JointLimitProjectionOptions({-1.0, 0}).validate(), OptionError);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "planning/planning_data.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/parallel.hpp"
 #include "reachcast/planning/feature_cost.hpp"
 #include "reachcast/scene/scene.hpp"
 
@@ -299,13 +300,20 @@ TEST(StompOptions, ValidateNamesFieldAndConstraint) {
   options.num_rollouts = 0;
   try {
     options.validate();
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
+    FAIL() << "expected OptionError";
+  } catch (const OptionError& e) {
     EXPECT_STREQ(e.what(), "StompOptions::num_rollouts = 0. Violated constraint: num_rollouts > 0");
   }
   options = StompOptions{};
   options.num_reused_rollouts = 20;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), OptionError);
+  options = StompOptions{};
+  options.num_threads = -5;
+  EXPECT_THROW(options.validate(), OptionError);
+  options.num_threads = kMaxThreads + 1;
+  EXPECT_THROW(options.validate(), OptionError);
+  options.num_threads = kMaxThreads;
+  EXPECT_NO_THROW(options.validate());
 }
 
 }  // namespace

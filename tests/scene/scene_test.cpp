@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/input.hpp"
 #include "support/data.hpp"
 
 namespace reachcast {
@@ -62,7 +63,7 @@ TEST(SceneJson, ErrorsNameTheFileAndTheField) {
   expect_error(one(R"({"name": "a", "shape": "cone", "radius": 1, "xyz": [0, 0, 0]})"),
                {"obstacles[0].shape", "\"cone\"", "box, cylinder, sphere, capsule"});
   expect_error(one(R"({"name": "a", "shape": "box", "size": [1, 2], "xyz": [0, 0, 0]})"),
-               {"obstacles[0].size", "expected 3 positive numbers, found 2"});
+               {"obstacles[0].size", "expected 3 positive numbers, found an array of 2 elements"});
   expect_error(one(R"({"name": "a", "shape": "box", "size": [1, 0, 2], "xyz": [0, 0, 0]})"),
                {"obstacles[0].size[1]", "positive", "found 0"});
   expect_error(one(R"({"name": "a", "shape": "sphere", "radius": -0.1, "xyz": [0, 0, 0]})"),
@@ -82,6 +83,58 @@ TEST(SceneJson, ErrorsNameTheFileAndTheField) {
                {"obstacles[1].name", "duplicate", "obstacles[0]"});
   expect_error(std::string(R"({"units": {"length": "mm"}, "obstacles": []})"),
                {"units.length", "\"m\"", "\"mm\""});
+}
+
+TEST(SceneJson, InputBeyondTheReadersLimitsIsRefused) {
+  expect_error(R"({"obstacles": )" + std::string(100000, '[') + std::string(100000, ']') + "}",
+               {"nested deeper than the limit of 64 levels", "line 1, column 78"});
+  expect_error(one(R"({"name": "a", "shape": "sphere", "radius": 0.1, "xyz": [1e400, 0, 0]})"),
+               {"invalid JSON", "out of the range of a double"});
+  std::string many;
+  for (int i = 0; i <= kMaxObstacles; ++i) {
+    many += (i ? ", " : "") + std::string(R"({"name": "b)") + std::to_string(i) +
+            R"(", "shape": "sphere", "radius": 0.1, "xyz": [0, 0, 0]})";
+  }
+  expect_error(one(many), {"obstacles: found 1001 obstacles, more than the limit of 1000"});
+  expect_error(one(R"({"name": "a", "shape": "sphere", "radius": 0.1, "xyz": [0, 1000, 0]})"),
+               {"obstacles[0].xyz[1]", "[-100, 100]", "1000"});
+  expect_error(one(R"({"name": "a", "shape": "box", "size": [1, 200, 1], "xyz": [0, 0, 0]})"),
+               {"obstacles[0].size[1]", "(0, 100]"});
+  expect_error(one(R"({"name": "a", "shape": "box", "size": [1, 1, 1], "xyz": [0, 0, 0],
+                       "rpy": [0, 0, -1e300]})"),
+               {"obstacles[0].rpy[2]", "[-100, 100]"});
+  expect_error(fs::temp_directory_path(), {"is a folder, expected a scene JSON file"});
+}
+
+// A huge value is echoed as an excerpt with its length, never whole or recursively.
+TEST(SceneJson, MessagesEchoOnlyAnExcerpt) {
+  const std::string name(5'000'000, 'n');
+  const std::string obstacle =
+      R"({"name": ")" + name + R"(", "shape": "sphere", "radius": 1, "xyz": [0, 0, 0]})";
+  const fs::path path = write_temp(one(obstacle + ", " + obstacle));
+  try {
+    Scene::load(path.string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_LT(message.size(), 300u) << message.substr(0, 300);
+    EXPECT_NE(message.find("(5000000 characters)"), std::string::npos) << message;
+  }
+  fs::remove(path);
+  expect_error(one(R"({"name": "a", "shape": "sphere", "radius": 1, "xyz": [[[[0]]], 0, 0]})"),
+               {"obstacles[0].xyz[0]", "found an array of 1 elements"});
+}
+
+TEST(SceneJson, ParseReadsTextAsLoadReadsTheFile) {
+  std::ifstream in(scene_file());
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  const Scene parsed = Scene::parse(text, "text");
+  const Scene loaded = Scene::load(scene_file().string());
+  ASSERT_EQ(parsed.obstacles().size(), loaded.obstacles().size());
+  for (size_t i = 0; i < parsed.obstacles().size(); ++i) {
+    EXPECT_EQ(parsed.obstacles()[i].name, loaded.obstacles()[i].name);
+    EXPECT_EQ(parsed.obstacles()[i].position, loaded.obstacles()[i].position);
+  }
 }
 
 TEST(SceneJson, AllShapesLoadWithTheirDimensions) {

@@ -66,7 +66,7 @@ struct GmmFitOptions {
   double min_component_points = 0.1;
   std::uint64_t seed = 1;
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

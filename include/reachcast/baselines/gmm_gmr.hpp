@@ -65,7 +65,7 @@ struct GmmGmrOptions {
   /// Threads for fitting the mixtures (0 = hardware); results do not depend on it.
   int threads = 0;
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

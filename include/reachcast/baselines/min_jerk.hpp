@@ -53,7 +53,7 @@ struct MinJerkOptions {
   /// DoFs the IK moves (default min_jerk_dofs()).
   DofMask movable = min_jerk_dofs();
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

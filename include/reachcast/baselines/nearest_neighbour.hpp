@@ -59,7 +59,7 @@ struct NearestNeighbourOptions {
   /// Palm error at the last waypoint above which the status is goal_not_reached (m).
   double goal_tolerance = 1e-2;
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

@@ -6,6 +6,9 @@
 
 namespace reachcast {
 
+/// Most worker threads an option may ask for (options' validate() refuse more).
+inline constexpr int kMaxThreads = 1024;
+
 /// Calls `body(item, worker)` for every item in [0, count) on up to `threads` threads
 /// (0 = hardware concurrency). `worker` in [0, threads) indexes a per-thread workspace.
 /// The first exception thrown by a body is rethrown after all threads have stopped.

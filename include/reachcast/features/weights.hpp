@@ -52,7 +52,10 @@ struct FeatureWeights {
 
 /// Reads a weights file. @throws InputError naming the file, the field, what was found and what
 /// is expected (not JSON, no `weights` object, a non-numeric or non-finite number, bad mode).
+/// The file is bounded as core/input.hpp says (size, nesting).
 FeatureWeights load_weights(const std::string& path);
+/// Reads weights JSON text as load_weights does; `source` names it in messages.
+FeatureWeights parse_weights(const std::string& text, const std::string& source);
 
 /// Writes a weights file atomically (temporary file in the same folder, then rename).
 /// @throws InputError if the file cannot be written or a metadata text is not valid JSON.

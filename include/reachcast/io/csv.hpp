@@ -19,7 +19,7 @@ struct CsvReadOptions {
   /// Read a first line whose first field is not a number as the column names.
   bool allow_header = true;
 
-  /// @throws std::invalid_argument naming the field, its value and the
+  /// @throws OptionError naming the field, its value and the
   /// constraint.
   void validate() const;
 };
@@ -42,20 +42,14 @@ struct CsvTable {
 
 /// Reads a numeric CSV file.
 /// @throws InputError with one line "path:line:field: found …, expected …" on
-/// the first bad cell, a row of the wrong length, or a file with no rows.
+/// the first bad cell (an excerpt of it), a row of the wrong length, a line
+/// longer than kMaxLineBytes, or a file with no rows.
 CsvTable read_csv(const std::string& path, const CsvReadOptions& options = {});
 
 /// Parses CSV text; `source` names it in messages. Same rules as read_csv.
 CsvTable parse_csv(std::string_view text,
                    const std::string& source,
                    const CsvReadOptions& options = {});
-
-/// Reads a file of rows of exactly `columns` numbers without header (the
-/// recording formats). `format` names the format in messages, e.g.
-/// "configuration".
-/// @throws InputError for a missing or empty file and as read_csv, including a
-/// truncated last line.
-CsvTable read_numeric_file(const std::string& path, int columns, std::string_view format);
 
 /// Text of a number that reads back to exactly the same double: fixed notation
 /// with 9 decimals when that is exact, otherwise the shortest exact
@@ -66,8 +60,8 @@ std::string format_number(double value);
 /// at the end).
 void append_csv_row(const Eigen::Ref<const Vector>& values, std::string* out);
 
-/// Reads a whole text file. @throws InputError naming the path if it cannot be
-/// read.
+/// Reads a whole CSV text file within the limits of core/input.hpp (file size,
+/// line length). @throws InputError naming the path if it cannot be read.
 std::string read_text_file(const std::string& path);
 
 }  // namespace reachcast

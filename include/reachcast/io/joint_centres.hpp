@@ -4,6 +4,7 @@
 /// 23-DoF model.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "reachcast/core/types.hpp"
@@ -31,9 +32,16 @@ struct JointCentreRecording {
 
 /// Reads the 12-column joint-centre CSV (no header, metres); the frame rate is
 /// not in the file.
-/// @throws InputError "file:line:field: ..." as read_configuration_csv, and for
-/// a rate <= 0.
+/// @throws InputError "file:line:field: ..." as read_configuration_csv (limits,
+/// column count, numbers, at least 2 frames, values within ±kMaxCoordinate m),
+/// and for a rate outside [1 / kMaxTimeStep, 1 / kMinTimeStep] Hz.
 JointCentreRecording read_joint_centre_csv(const std::string& path, double rate = 100);
+
+/// Reads joint-centre CSV text as read_joint_centre_csv does; `source` names it
+/// in messages.
+JointCentreRecording parse_joint_centre_csv(std::string_view text,
+                                            const std::string& source,
+                                            double rate = 100);
 
 /// How joint centres are turned into configurations.
 struct FitOptions {
@@ -50,7 +58,7 @@ struct FitOptions {
   int max_iterations = 100;  ///< damped Gauss–Newton iterations per frame and stage
   double tolerance = 1e-10;  ///< stop when the residual norm is below this (m, or unit vector)
 
-  /// @throws std::invalid_argument naming the field, its value and the
+  /// @throws OptionError naming the field, its value and the
   /// constraint.
   void validate() const;
 };

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "reachcast/core/motion.hpp"
@@ -102,7 +103,7 @@ struct RecordingOptions {
   /// HumanModel::load_default(), once.
   const HumanModel* model = nullptr;
 
-  /// @throws std::invalid_argument naming the field, its value and the
+  /// @throws OptionError naming the field, its value and the
   /// constraint.
   void validate() const;
 };
@@ -113,10 +114,17 @@ struct RecordingOptions {
 /// ignored. No header; blank lines are skipped. Then unwraps and repairs as the
 /// options say (clean_recording) and fills the report.
 /// @throws InputError "file:line:field: ..." (fields 1-based) for a missing or
-/// empty file, a wrong column count, a truncated last line, text or a
-/// non-finite number in a field, or a time step that is not positive after the
-/// first row.
+/// empty file, a file or line beyond the limits of core/input.hpp, a wrong
+/// column count, a truncated last line, text or a non-finite number in a field,
+/// a value beyond ±kMaxCoordinate (m or rad), a time step outside
+/// [kMinTimeStep, kMaxTimeStep] after the first row, or fewer than 2 frames.
 Recording read_configuration_csv(const std::string& path, const RecordingOptions& options = {});
+
+/// Reads configuration CSV text as read_configuration_csv does; `source` names
+/// it in messages.
+Recording parse_configuration_csv(std::string_view text,
+                                  const std::string& source,
+                                  const RecordingOptions& options = {});
 
 /// Unwraps and repairs `recording->positions` in place as the options say and
 /// refills its report (keeping report.fit): the step read_configuration_csv

@@ -32,7 +32,7 @@ struct CrossValidationOptions {
   IocOptions ioc;   ///< learning options; ioc.regularizer is replaced by each candidate
   int threads = 1;  ///< parallel (θ, fold) jobs; 0 = hardware. Results do not depend on it.
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

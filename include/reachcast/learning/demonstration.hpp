@@ -35,7 +35,7 @@ struct DemonstrationOptions {
   /// A recording whose palm moves less than this along its path (m) has no motion.
   double min_palm_path = 0.01;
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

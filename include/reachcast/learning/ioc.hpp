@@ -55,7 +55,7 @@ struct IocOptions {
   /// not tell how much a penetration costs.
   std::map<std::string, double> fixed_weights{{"obstacle/penetration", 1000.0}};
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

@@ -54,7 +54,7 @@ struct LearnOptions {
   /// Progress lines (stage and counts), e.g. printed on stderr; empty = silent.
   std::function<void(const std::string&)> progress;
 
-  /// @throws std::invalid_argument for invalid member options;
+  /// @throws OptionError for invalid member options;
   /// @throws InputError naming `regularizer` if it is neither "auto" nor a number ≥ 0.
   void validate() const;
 };

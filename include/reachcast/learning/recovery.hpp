@@ -96,7 +96,7 @@ struct RecoveryOptions {
   /// Progress lines (stage and counts); empty = silent.
   std::function<void(const std::string&)> progress;
 
-  /// @throws std::invalid_argument for invalid counts or member options;
+  /// @throws OptionError for invalid counts or member options;
   /// @throws InputError naming the weight for an unknown feature name, a negative or non-finite
   /// weight, obstacle/penetration among the true weights, or no positive weight.
   void validate() const;

@@ -93,7 +93,7 @@ struct SamplerOptions {
   /// Keep the accepted sample trajectories in the result (tests, plots; memory N·23·8 B each).
   bool keep_trajectories = false;
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint (including a
+  /// @throws OptionError naming the field, its value and the constraint (including a
   /// goal-set tolerance above 5 mm).
   void validate() const;
 };

@@ -42,7 +42,7 @@ struct GoalSetOptions {
   /// DoFs the projection may move (default: torso, shoulder rotations, elbow, wrist).
   DofMask movable = arm_dofs();
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

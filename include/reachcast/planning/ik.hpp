@@ -25,7 +25,7 @@ struct IkOptions {
   /// DoFs IK may move (default: torso, shoulder rotations, elbow, wrist).
   DofMask movable = arm_dofs();
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

@@ -64,7 +64,7 @@ struct JointLimitProjectionOptions {
   /// Cap on band factorisations per DoF (0 = 10·n + 20).
   int max_iterations = 0;
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

@@ -27,7 +27,7 @@ struct ReplanOptions {
   /// STOMP option (200).
   int replan_iterations = 0;
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

@@ -112,7 +112,7 @@ struct StompOptions {
   int num_threads = 0;     ///< 0 = all hardware threads
   std::uint64_t seed = 0;  ///< echoed in the result
 
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

@@ -17,8 +17,12 @@ class Scene {
   Scene() = default;
   explicit Scene(std::vector<Obstacle> obstacles);
   /// Reads the scene JSON (see docs/formats.md: "obstacles": [{name, shape, size | radius, length,
-  /// xyz, rpy}]). @throws InputError naming the file, the field path and what was expected.
+  /// xyz, rpy}]), within the limits of core/input.hpp (file size, nesting, number of obstacles,
+  /// lengths and angles). @throws InputError naming the file, the field path and what was
+  /// expected.
   static Scene load(const std::string& path);
+  /// Reads scene JSON text as load does; `source` names it in messages.
+  static Scene parse(const std::string& text, const std::string& source);
 
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
   bool empty() const { return obstacles_.empty(); }
