@@ -162,7 +162,7 @@ void save_weights(const FeatureWeights& weights, const std::string& path) {
   check_argument(norm.scale.size() == Index(norm.names.size()), "save_weights: normalization has ",
                  norm.names.size(), " names and ", norm.scale.size(), " scales");
   Json& n = doc["normalization"] = Json::object();
-  n.at("mode") = to_string(norm.mode);
+  n["mode"] = to_string(norm.mode);
   Json& scale = n["scale"] = Json::object();
   for (size_t k = 0; k < norm.names.size(); ++k) scale[norm.names[k]] = norm.scale[Index(k)];
   if (norm.offset.size() == norm.scale.size() && norm.offset.size() > 0 &&

@@ -66,12 +66,15 @@ Matrix interpolate(const Recording& r, const std::vector<double>& times) {
 // .csv files of a folder by frame-range prefix.
 std::map<std::string, std::string> files_by_prefix(const std::string& dir) {
   static const std::regex prefix(R"(^(\[\d+-\d+\]))");
-  check_input(std::filesystem::is_directory(dir), dir,
+  std::error_code ec;
+  check_input(std::filesystem::is_directory(dir, ec), dir,
               ": not a folder (expected a folder of recordings named "
               "[BBBB-EEEE]_humanK_.csv)");
   std::map<std::string, std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (!entry.is_regular_file() || entry.path().extension() != ".csv") continue;
+  std::filesystem::directory_iterator entries(dir, ec);
+  check_input(!ec, dir, ": cannot list the folder (", ec.message(), ")");
+  for (const auto& entry : entries) {
+    if (!entry.is_regular_file(ec) || entry.path().extension() != ".csv") continue;
     const std::string name = entry.path().filename().string();
     std::smatch m;
     check_input(std::regex_search(name, m, prefix), entry.path().string(),
