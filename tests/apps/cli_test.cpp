@@ -14,6 +14,7 @@
 #include "reachcast/pipeline.hpp"
 #include "reachcast/scene/scene.hpp"
 #include "support/data.hpp"
+#include "support/sanitizer.hpp"
 
 namespace reachcast {
 namespace {
@@ -131,9 +132,24 @@ TEST(Cli, JointsMatchesOracleFile) {
 
 // The main job: learn on the embedded pairs, predict the held-out ones with every method, write
 // the report. The table printed must name the learned method and the baselines.
+// In a sanitizer build the demo runs on 4 of the embedded pairs (3 train, 1 test) with 5 samples.
 TEST(Cli, DemoLearnsPredictsAndReportsOnEmbeddedData) {
   const fs::path out = fs::temp_directory_path() / ("reachcast_demo_" + std::to_string(::getpid()));
-  const CliRun r = run("demo --samples 20 -o " + quote(out));
+  std::string args = "demo --samples " + std::to_string(testing::sanitizer_size(20, 5));
+  if (testing::kSanitizerBuild) {
+    const fs::path data = fs::path(REACHCAST_SOURCE_DIR) / "data" / "tro2016";
+    const fs::path small = out.string() + "_data";
+    fs::remove_all(small);
+    for (const char* person : {"human_one", "human_two"}) {
+      fs::create_directories(small / person);
+      const auto files = testing::csv_files(data / person);
+      for (size_t i = 0; i < 4; ++i)
+        fs::create_symlink(files[i], small / person / files[i].filename());
+    }
+    fs::create_symlink(data / "scene.json", small / "scene.json");
+    args += " --data " + quote(small);
+  }
+  const CliRun r = run(args + " -o " + quote(out));
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* method : {"ioc (re-planning)", "aggressive", "conservative", "min-jerk",
                              "nearest-neighbour", "gmm-gmr-10"}) {
@@ -146,6 +162,7 @@ TEST(Cli, DemoLearnsPredictsAndReportsOnEmbeddedData) {
   EXPECT_EQ(header.rfind("method,replan,motion,run,dtw_task,dtw_joints,sal_task,sal_joints", 0),
             0u);
   fs::remove_all(out);
+  fs::remove_all(out.string() + "_data");
 }
 
 // Issue "Goal Set STOMP": a prediction ends within 1 cm of the recorded final palm, respects the

@@ -104,6 +104,17 @@ TEST(Excerpt, CutsLongValuesAndSaysTheirLength) {
   EXPECT_LE(shown.size(), 90u);
   EXPECT_THAT(shown, HasSubstr("(10000000 characters)"));
   EXPECT_EQ(shown.substr(0, 57), std::string(57, '7'));
+  EXPECT_EQ(excerpt(std::string(60, 'x')), std::string(60, 'x'));
+}
+
+// A value with line breaks or other control characters is echoed on one line.
+TEST(Excerpt, EscapesControlCharacters) {
+  EXPECT_EQ(excerpt("sP\n"), "sP\\n");
+  EXPECT_EQ(excerpt(std::string("a\r\tb\0c", 6)), "a\\r\\tb\\x00c");
+  const std::string lines(1000, '\n');
+  const std::string shown = excerpt(lines);
+  EXPECT_EQ(shown.find('\n'), std::string::npos);
+  EXPECT_LE(shown.size(), 90u);
 }
 
 TEST(OptionError, IsAnInputError) {

@@ -276,15 +276,12 @@ TEST(Weights, InputBeyondTheReadersLimitsIsRefused) {
       load_text(R"({"weights": )" + std::string(100000, '[') + std::string(100000, ']') + "}"),
       HasSubstr("nested deeper than the limit of 64 levels"));
   const std::string m = load_text(R"({"weights": {"smoothness/config_jerk": ")" +
-                                  std::string(1'000'000, 'x') + ""
-}
-}
-");
-    EXPECT_THAT(m, HasSubstr("(1000000 characters)"));
-EXPECT_LT(m.size(), 300u);
-EXPECT_THAT(load_text(R"({"weights": {"smoothness/config_jerk": )" + std::string(1'000'000, '1')),
-            AllOf(HasSubstr("invalid JSON"), ::testing::Not(HasSubstr(std::string(100, '1')))));
-EXPECT_THAT(error_of([&] { load_weights(dir.string()); }), HasSubstr("is a folder"));
+                                  std::string(1'000'000, 'x') + R"("}})");
+  EXPECT_THAT(m, HasSubstr("(1000000 characters)"));
+  EXPECT_LT(m.size(), 300u);
+  EXPECT_THAT(load_text(R"({"weights": {"smoothness/config_jerk": )" + std::string(1'000'000, '1')),
+              AllOf(HasSubstr("invalid JSON"), ::testing::Not(HasSubstr(std::string(100, '1')))));
+  EXPECT_THAT(error_of([&] { load_weights(dir.string()); }), HasSubstr("is a folder"));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "reachcast/core/error.hpp"
 #include "support/data.hpp"
+#include "support/sanitizer.hpp"
 
 namespace reachcast {
 namespace {
@@ -39,10 +40,14 @@ std::vector<LoadedPair> first_pairs(int count) {
 /// uses, derived from the whole T-RO training folder (the shipped file). With limits derived from
 /// the 20 motions alone, and the original's sample projection, the task ratio was 1.51: the study
 /// is sensitive to the limits, and docs/results.md says so.
+/// In a sanitizer build the same study runs at a small size (3 motions, 20 samples, 30
+/// iterations): it checks the memory and arithmetic of every step, not the statistical criterion.
 RecoveryOptions study_options() {
   RecoveryOptions options;
-  options.motions = 20;
-  options.samples = 300;
+  options.motions = testing::sanitizer_size(20, 3);
+  options.samples = testing::sanitizer_size(300, 20);
+  options.scale_samples = testing::sanitizer_size(options.scale_samples, 10);
+  options.stomp.max_iterations = testing::sanitizer_size(options.stomp.max_iterations, 30);
   options.threads = 2;
   return options;
 }
@@ -60,16 +65,17 @@ RecoveryOptions study_options() {
 // the original's sample projection and is 0.77 with the default one, so it says more about the
 // sampler than about learning.
 TEST(RecoveryTest, LearnedWeightsPredictAsWellAsTheTrueOnes) {
-  const auto pairs = first_pairs(20);
-  const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   const RecoveryOptions options = study_options();
+  const auto pairs = first_pairs(options.motions);
+  const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   const RecoveryResult result =
       recover(pairs, &scene, JointLimits::load(default_limits_path()), model(), options);
   ASSERT_TRUE(result.usable()) << result.brief_report();
-  ASSERT_EQ(result.motions.size(), 20u) << result.brief_report();
+  ASSERT_EQ(result.motions.size(), std::size_t(options.motions)) << result.brief_report();
   ASSERT_EQ(result.true_weights.size(), Index(result.names.size()));
   EXPECT_TRUE(result.learned_weights.allFinite());
   EXPECT_GE(result.learned_weights.minCoeff(), 0.0);
+  if (testing::kSanitizerBuild) return;  // the criterion needs the full study
 
   EXPECT_LT(result.learned.task.mean, 1.5 * result.truth.task.mean) << result.markdown();
   EXPECT_LT(result.learned.joints.mean, 1.5 * result.truth.joints.mean) << result.markdown();

@@ -24,12 +24,30 @@ class OptionError : public InputError {
   explicit OptionError(const std::string& message) : InputError(message) {}
 };
 
-/// At most `max` characters of `text` for a message, cut with "..." and the total length, so a
-/// huge field is never echoed whole.
+/// At most about `max` characters of `text` for a message: control characters (line breaks...)
+/// escaped as \n, \r, \t or \xHH so that the message stays one line, and a long text cut with
+/// "..." and its total length, so that a huge field is never echoed whole.
 inline std::string excerpt(std::string_view text, std::size_t max = 60) {
-  if (text.size() <= max) return std::string(text);
-  return std::string(text.substr(0, max - 3)) + "... (" + std::to_string(text.size()) +
-         " characters)";
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  std::size_t used = 0;
+  for (; used < text.size() && out.size() <= max; ++used) {
+    const unsigned char c = static_cast<unsigned char>(text[used]);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      out += {'\\', 'x', kHex[c >> 4], kHex[c & 15]};
+    } else {
+      out += char(c);
+    }
+  }
+  if (used == text.size() && out.size() <= max) return out;
+  out.resize(max - 3);
+  return out + "... (" + std::to_string(text.size()) + " characters)";
 }
 
 namespace detail {
