@@ -63,13 +63,17 @@ std::string read_input_file(const std::string& path,
     const std::size_t from = text.size();
     text.append(buffer, std::size_t(n));
     if (limits.max_line == 0) continue;
-    for (std::size_t i = from; i < text.size(); ++i) {
-      if (text[i] == '\n') {
+    // Every line completed in this chunk, and the one still open at its end.
+    bool too_long = false;
+    for (std::size_t i = from; i < text.size() && !too_long; ++i) {
+      if (text[i] != '\n') continue;
+      too_long = i - line_start > limits.max_line;
+      if (!too_long) {
         line_start = i + 1;
         ++line;
       }
     }
-    if (text.size() - line_start > limits.max_line) {
+    if (too_long || text.size() - line_start > limits.max_line) {
       ::close(fd);
       throw InputError(detail::concat(path, ":", line, ": line longer than the limit of ",
                                       size_text(limits.max_line), " (expected a ", what, " file)"));

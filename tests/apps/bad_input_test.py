@@ -134,6 +134,11 @@ class Files:
             name = os.path.basename(self.partner)
             self.write(os.path.join("pair_two", name), "".join(lines[:-1]))
             return p("pair_one") + " --partners " + p("pair_two")
+        if what in ("dev_full", "dev_null"):
+            # A link to the device, never the device itself: a reader that wrongly renames over
+            # the output replaces the link, not the machine's device.
+            os.symlink("/dev/" + what[4:], p(what))
+            return p(what)
         if what == "fifo":
             os.mkfifo(p("fifo"))
             return p("fifo")
@@ -265,8 +270,11 @@ def main():
                             sorted(set(after) ^ set(before)))
         if "fifo" in text and not stat.S_ISFIFO(os.stat(files.path("fifo")).st_mode):
             problems.append("the pipe was replaced")
-        if "/dev/full" in text and not stat.S_ISCHR(os.stat("/dev/full").st_mode):
-            problems.append("/dev/full was replaced")
+        for device in ("dev_full", "dev_null"):
+            link = files.path(device)
+            if os.path.lexists(link) and not (os.path.islink(link) and
+                                              stat.S_ISCHR(os.stat(link).st_mode)):
+                problems.append("the link to /dev/%s was replaced" % device[4:])
         print("reachcast %s\n-> exit %d, stderr: %s" % (text[:300], run.returncode, err[:MAX_STDERR]))
         for p in problems:
             print("FAIL %s: %s" % (kind, p))

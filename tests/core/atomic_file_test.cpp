@@ -54,11 +54,13 @@ TEST(AtomicFile, CreatesMissingFoldersAndReplacesARegularFile) {
 
 TEST(AtomicFile, RefusesAnOutputThatIsNotARegularFile) {
   const fs::path dir = fresh_dir("refuse");
-  EXPECT_THAT(message_of([] { write_file_atomically("/dev/full", "x"); }),
-              HasSubstr("/dev/full: exists and is a device"));
-  struct stat info {};
-  ASSERT_EQ(::stat("/dev/full", &info), 0);
-  EXPECT_TRUE(S_ISCHR(info.st_mode));
+  // A link to the device, never the device itself: a regression must not replace /dev/full.
+  const fs::path device = dir / "full";
+  fs::create_symlink("/dev/full", device);
+  EXPECT_THAT(message_of([&] { write_file_atomically(device.string(), "x"); }),
+              HasSubstr("full: exists and is a device"));
+  EXPECT_TRUE(fs::is_symlink(device));
+  EXPECT_TRUE(fs::is_character_file(device));
 
   const fs::path fifo = dir / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
@@ -76,8 +78,8 @@ TEST(AtomicFile, RefusesAnOutputThatIsNotARegularFile) {
   EXPECT_THAT(message_of([&] { write_file_atomically((file / "out.csv").string(), "x"); }),
               HasSubstr("exists and is not a folder"));
   EXPECT_EQ(slurp(file), "keep\n");
-  // Only the fifo and the file: no temporary file left behind.
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+  // Only the link, the fifo and the file: no temporary file left behind.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 3);
 }
 
 TEST(AtomicFile, OutputFolderIsNeverAFile) {

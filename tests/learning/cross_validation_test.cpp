@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "reachcast/core/error.hpp"
+
 namespace reachcast {
 namespace {
 

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "reachcast/core/error.hpp"
+
 namespace reachcast {
 namespace {
 

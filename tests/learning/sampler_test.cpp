@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "planning/planning_data.hpp"
+#include "reachcast/core/error.hpp"
 #include "reachcast/model/kinematics.hpp"
 
 namespace reachcast {

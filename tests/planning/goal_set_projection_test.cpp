@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "planning/planning_data.hpp"
+#include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/planning/ik.hpp"
 

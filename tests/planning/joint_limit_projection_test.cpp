@@ -5,6 +5,7 @@
 #include <LBFGSB.h>  // LBFGSpp (header-only, installed at the include root)
 #include <gtest/gtest.h>
 
+#include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/planning/metric.hpp"
 

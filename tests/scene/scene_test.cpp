@@ -65,12 +65,12 @@ TEST(SceneJson, ErrorsNameTheFileAndTheField) {
   expect_error(one(R"({"name": "a", "shape": "box", "size": [1, 2], "xyz": [0, 0, 0]})"),
                {"obstacles[0].size", "expected 3 positive numbers, found an array of 2 elements"});
   expect_error(one(R"({"name": "a", "shape": "box", "size": [1, 0, 2], "xyz": [0, 0, 0]})"),
-               {"obstacles[0].size[1]", "positive", "found 0"});
+               {"obstacles[0].size[1]", "(0, 100]", "found 0"});
   expect_error(one(R"({"name": "a", "shape": "sphere", "radius": -0.1, "xyz": [0, 0, 0]})"),
-               {"obstacles[0].radius", "positive", "-0.1"});
+               {"obstacles[0].radius", "(0, 100]", "-0.1"});
   expect_error(one(R"({"name": "a", "shape": "capsule", "radius": 0.1, "length": -1,
                        "xyz": [0, 0, 0]})"),
-               {"obstacles[0].length", ">= 0"});
+               {"obstacles[0].length", "[0, 100]"});
   expect_error(one(R"({"name": "a", "shape": "sphere", "radius": 1, "xyz": [0, "x", 0]})"),
                {"obstacles[0].xyz[1]", "expected a number", "\"x\""});
   expect_error(one(R"({"name": "a", "shape": "cylinder", "length": 1, "xyz": [0, 0, 0]})"),
