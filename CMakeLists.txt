@@ -5,6 +5,7 @@ option(REACHCAST_BUILD_TESTS "Build the test suite" ON)
 option(REACHCAST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(REACHCAST_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(REACHCAST_BUILD_VIEWER "Bundle the browser viewer (needs node and viewer/node_modules)" ON)
+option(REACHCAST_BUILD_FUZZERS "Build the libFuzzer harnesses of the readers (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -27,6 +28,8 @@ set(REACHCAST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
   list(APPEND REACHCAST_WARNINGS -Wno-restrict)
+  # ... and -Wmaybe-uninitialized ones when a struct holding a std::map is copied at -O3.
+  list(APPEND REACHCAST_WARNINGS -Wno-maybe-uninitialized)
 endif()
 if(REACHCAST_WARNINGS_AS_ERRORS)
   list(APPEND REACHCAST_WARNINGS -Werror)
@@ -38,6 +41,7 @@ add_library(reachcast
   src/core/parallel.cpp
   src/core/atomic_file.cpp
   src/core/options.cpp
+  src/core/input.cpp
   src/core/random.cpp
   src/core/trajectory.cpp
   src/core/motion.cpp
@@ -171,6 +175,9 @@ if(REACHCAST_BUILD_TESTS)
 endif()
 if(REACHCAST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(REACHCAST_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Install and export: find_package(reachcast) then link reachcast::reachcast.

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "option_args.hpp"
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/io/recording.hpp"
 #include "reachcast/pipeline.hpp"
@@ -35,6 +36,7 @@ void add_predict(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "Predicted motion (50-column CSV)")->required();
   auto options = add_options<PredictOptions>(cmd);
   cmd->callback([args, options] {
+    check_output_file(args->output);  // before the prediction, not after
     PredictOptions o = options->build();
     if (!args->preset.empty()) o.method = args->preset;
     check_input(!predictors().find(o.method).learns || !args->weights.empty(),

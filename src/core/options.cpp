@@ -29,7 +29,7 @@ std::vector<std::string_view> split(std::string_view text, char delimiter) {
 
 [[noreturn]] void bad_value(std::string_view key, std::string_view text, const char* expected) {
   throw OptionError(
-      detail::concat("option '", key, "': '", bounded_text(text), "', expected ", expected));
+      detail::concat("option '", key, "': '", excerpt(text), "', expected ", expected));
 }
 
 template <class Integer>

@@ -51,26 +51,37 @@ std::vector<fs::path> csv_files(const fs::path& dir) {
 
 }  // namespace
 
-void check_output_folder(const std::string& out_dir, bool force) {
+void check_experiment_output(const std::string& out_dir, bool force) {
   check_input(!out_dir.empty(), "-o: empty output folder, expected a folder name");
+  check_output_folder(out_dir);
   const fs::path out(out_dir);
-  if (!fs::exists(out)) return;
+  std::error_code ec;
+  if (!fs::exists(out, ec)) return;
   check_input(force, out_dir,
               ": exists, expected a new output folder (or --force to overwrite it)");
-  check_input(fs::is_directory(out), out_dir, ": exists and is not a folder, expected a folder");
+  // --force replaces files by files and folders by folders, never one by the other.
+  for (const char* folder : {"predictions", "plots", "viewer"}) {
+    check_output_folder((out / folder).string());
+  }
+  for (const char* file : {"scores.csv", "report.md", "options.json", "part.json",
+                           "weights-noreplan.json", "weights-replan.json"}) {
+    check_output_file((out / file).string());
+  }
 }
 
-void prepare_output_folder(const std::string& out_dir, bool force) {
-  check_output_folder(out_dir, force);
+void prepare_experiment_output(const std::string& out_dir, bool force) {
+  check_experiment_output(out_dir, force);
   const fs::path out(out_dir);
   if (fs::exists(out)) {
-    // Stale predictions of another method list would be mistaken for results of this run.
+    // Stale outputs of another method list or shard would be mistaken for results of this run.
     fs::remove_all(out / "predictions");
     fs::remove_all(out / "plots");
     fs::remove_all(out / "viewer");
     fs::remove(out / "part.json");
   }
-  fs::create_directories(out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  check_input(!ec, out_dir, ": cannot create the folder (", ec.message(), ")");
 }
 
 std::vector<LoadedPair> load_training_pairs(const std::string& dir, const HumanModel& model) {
@@ -218,7 +229,7 @@ void ExperimentOptions::validate() const {
   }
   parse_shard(shard);
   for (const auto* file : {&weights_noreplan, &weights_replan}) {
-    check_option(file->empty() || fs::is_regular_file(*file), "weights file '", bounded_text(*file),
+    check_option(file->empty() || fs::is_regular_file(*file), "weights file '", excerpt(*file),
                  "' is not a readable file, expected a weights JSON");
   }
   stomp.validate();
@@ -324,8 +335,7 @@ ExperimentInput experiment_input(const ExperimentSpec& spec, const HumanModel& m
   } else if (spec.protocol == "leave-one-out") {
     input = leave_one_out_input(spec, model);
   } else {
-    check_input(spec.protocol == "interference", "experiment: protocol '",
-                bounded_text(spec.protocol),
+    check_input(spec.protocol == "interference", "experiment: protocol '", excerpt(spec.protocol),
                 "' is not known, expected generalization, leave-one-out or interference");
     input = interference_input(spec, model);
   }
@@ -338,7 +348,7 @@ ExperimentResult run_protocol(const ExperimentSpec& spec,
                               const ExperimentOptions& options,
                               const std::string& out_dir) {
   options.validate();
-  check_output_folder(out_dir, options.force);
+  check_experiment_output(out_dir, options.force);
   return run_experiment(experiment_input(spec, model), model, options, out_dir);
 }
 

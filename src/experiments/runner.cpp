@@ -148,7 +148,7 @@ Plan plan_experiment(const ExperimentInput& input,
     // A goal out of reach is invalid input: refuse it before hours of work, not after.
     validate_request(model, reach.request);
   }
-  prepare_output_folder(out.string(), options.force);
+  prepare_experiment_output(out.string(), options.force);
 
   // Learned weights (only if a learned method is compared): whole demonstrations for single
   // plans, cut ones for re-planning.
@@ -491,7 +491,7 @@ void load_rows(const Plan& plan,
         }
       }
     } catch (const nlohmann::json::exception& e) {
-      throw InputError(where + ": malformed part (" + bounded_text(e.what()) + ")");
+      throw InputError(where + ": malformed part (" + excerpt(e.what()) + ")");
     } catch (const std::invalid_argument&) {
       throw InputError(where + ": malformed number in a part row");
     }
@@ -589,7 +589,7 @@ ExperimentResult run_plan(const ExperimentInput& input,
                           const std::string& out_dir,
                           const std::vector<Part>* parts) {
   options.validate();
-  check_output_folder(out_dir, options.force);
+  check_experiment_output(out_dir, options.force);
   check_input(!input.train.empty(), input.protocol, ": no training pair in ", input.train_source,
               ", expected at least one");
   check_input(!input.test.empty(), input.protocol, ": no test motion in ", input.test_source,
@@ -654,7 +654,7 @@ ShardSpec parse_shard(const std::string& text) {
     ok = false;
   }
   check_option(ok && s.count >= 1 && s.count <= 100000 && s.index >= 1 && s.index <= s.count,
-               "shard: '", bounded_text(text),
+               "shard: '", excerpt(text),
                "', expected K/N with 1 <= K <= N (the K-th of N parts, e.g. 2/4)");
   return s;
 }

@@ -24,18 +24,18 @@ bool FeatureSetOptions::includes(std::string_view group) const {
 }
 
 void FeatureSetOptions::validate() const {
-  check_input(std::isfinite(obstacle_clearance) && obstacle_clearance > 0,
-              "FeatureSetOptions.obstacle_clearance: found ", obstacle_clearance,
-              ", expected a finite clearance > 0 (metres)");
+  check_option(std::isfinite(obstacle_clearance) && obstacle_clearance > 0,
+               "FeatureSetOptions.obstacle_clearance: found ", obstacle_clearance,
+               ", expected a finite clearance > 0 (metres)");
   std::vector<std::string> known;
   for (const auto& make : registered_terms()) known.push_back(make(FeatureSetOptions{})->group());
   for (std::size_t g = 0; g < groups.size(); ++g) {
-    check_input(std::find(known.begin(), known.end(), groups[g]) != known.end(),
-                "FeatureSetOptions.groups: found '", groups[g], "', expected some of ",
-                registered_groups());
-    check_input(std::find(groups.begin(), groups.begin() + std::ptrdiff_t(g), groups[g]) ==
-                    groups.begin() + std::ptrdiff_t(g),
-                "FeatureSetOptions.groups: found '", groups[g], "' twice, expected each once");
+    check_option(std::find(known.begin(), known.end(), groups[g]) != known.end(),
+                 "FeatureSetOptions.groups: found '", groups[g], "', expected some of ",
+                 registered_groups());
+    check_option(std::find(groups.begin(), groups.begin() + std::ptrdiff_t(g), groups[g]) ==
+                     groups.begin() + std::ptrdiff_t(g),
+                 "FeatureSetOptions.groups: found '", groups[g], "' twice, expected each once");
   }
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/parallel.hpp"
 
 namespace reachcast {
 namespace {
@@ -63,8 +64,7 @@ double parse_regularizer(const std::string& text) {
     used = 0;
   }
   check_option(used == text.size() && used > 0 && std::isfinite(value) && value >= 0,
-               "regularizer: '", bounded_text(text),
-               "' (expected 'auto' or a number >= 0, e.g. 0.01)");
+               "regularizer: '", excerpt(text), "' (expected 'auto' or a number >= 0, e.g. 0.01)");
   return value;
 }
 
@@ -103,7 +103,8 @@ void LearnOptions::validate() const {
   ioc.validate();
   cross_validation.validate();
   features.validate();
-  check_argument(threads >= 0, "LearnOptions::threads = ", threads, ": must be ≥ 0");
+  check_option(threads >= 0 && threads <= kMaxThreads, "LearnOptions::threads = ", threads,
+               ": must be in [0, ", kMaxThreads, "]");
   parse_regularizer(regularizer);
 }
 

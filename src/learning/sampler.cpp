@@ -114,7 +114,8 @@ void SamplerOptions::validate() const {
                "SamplerOptions::penetration_tolerance = ", penetration_tolerance,
                ": must be a length ≥ 0 m");
   check_option(max_attempts >= 1, "SamplerOptions::max_attempts = ", max_attempts, ": must be ≥ 1");
-  check_option(threads >= 0, "SamplerOptions::threads = ", threads, ": must be ≥ 0");
+  check_option(threads >= 0 && threads <= kMaxThreads, "SamplerOptions::threads = ", threads,
+               ": must be in [0, ", kMaxThreads, "]");
   check_option(std::any_of(moving.begin(), moving.end(), [](bool b) { return b; }),
                "SamplerOptions::moving: no DoF may move (expected at least one)");
   goal_set.validate();

@@ -128,7 +128,7 @@ void StompOptions::validate() const {
         convergence_tolerance, "convergence_tolerance >= 0");
   check(std::isfinite(goal_tolerance) && goal_tolerance > 0, "goal_tolerance", goal_tolerance,
         "goal_tolerance > 0");
-  check(num_threads >= 0 && num_threads <= 1024, "num_threads", num_threads,
+  check(num_threads >= 0 && num_threads <= kMaxThreads, "num_threads", num_threads,
         "0 (all cores) to 1024");
   goal_set_options.validate();
   limit_options.validate();

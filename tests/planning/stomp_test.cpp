@@ -6,6 +6,7 @@
 
 #include "planning/planning_data.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/parallel.hpp"
 #include "reachcast/planning/feature_cost.hpp"
 #include "reachcast/scene/scene.hpp"
 
@@ -305,6 +306,13 @@ TEST(StompOptions, ValidateNamesFieldAndConstraint) {
   options = StompOptions{};
   options.num_reused_rollouts = 20;
   EXPECT_THROW(options.validate(), OptionError);
+  options = StompOptions{};
+  options.num_threads = -5;
+  EXPECT_THROW(options.validate(), OptionError);
+  options.num_threads = kMaxThreads + 1;
+  EXPECT_THROW(options.validate(), OptionError);
+  options.num_threads = kMaxThreads;
+  EXPECT_NO_THROW(options.validate());
 }
 
 }  // namespace

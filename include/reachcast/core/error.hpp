@@ -17,18 +17,37 @@ class InputError : public std::runtime_error {
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
-/// An invalid option value (from the command line, an options file or a caller's options struct):
-/// input like any other, so the CLI reports it in one line with exit code 2.
+/// An option value outside its allowed range (an options struct's validate(), a command-line
+/// value): invalid input like any other, so the command-line tool exits with code 2.
 class OptionError : public InputError {
  public:
   explicit OptionError(const std::string& message) : InputError(message) {}
 };
 
-/// `text` cut to at most 60 characters (with "..." when cut), for echoing input in messages.
-inline std::string bounded_text(std::string_view text) {
-  constexpr std::size_t kMax = 60;
-  if (text.size() <= kMax) return std::string(text);
-  return std::string(text.substr(0, kMax - 3)) + "...";
+/// At most about `max` characters of `text` for a message: control characters (line breaks...)
+/// escaped as \n, \r, \t or \xHH so that the message stays one line, and a long text cut with
+/// "..." and its total length, so that a huge field is never echoed whole.
+inline std::string excerpt(std::string_view text, std::size_t max = 60) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  std::size_t used = 0;
+  for (; used < text.size() && out.size() <= max; ++used) {
+    const unsigned char c = static_cast<unsigned char>(text[used]);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      out += {'\\', 'x', kHex[c >> 4], kHex[c & 15]};
+    } else {
+      out += char(c);
+    }
+  }
+  if (used == text.size() && out.size() <= max) return out;
+  out.resize(max - 3);
+  return out + "... (" + std::to_string(text.size()) + " characters)";
 }
 
 namespace detail {

@@ -179,9 +179,9 @@ const ExperimentOptions& experiment_defaults();
 
 /// Refuses an output folder that cannot be used (exists without `force`, or is not a folder),
 /// before any work. @throws InputError naming the folder.
-void check_output_folder(const std::string& out_dir, bool force);
-/// check_output_folder, then creates the folder (removing the outputs of an earlier run).
-void prepare_output_folder(const std::string& out_dir, bool force);
+void check_experiment_output(const std::string& out_dir, bool force);
+/// check_experiment_output, then creates the folder (removing the outputs of an earlier run).
+void prepare_experiment_output(const std::string& out_dir, bool force);
 
 /// The input of a protocol. @throws InputError for unreadable folders or an unknown protocol.
 ExperimentInput experiment_input(const ExperimentSpec& spec, const HumanModel& model);

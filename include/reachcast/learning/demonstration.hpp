@@ -37,7 +37,7 @@ struct DemonstrationOptions {
   double min_palm_path = 0.01;
 
   static const OptionTable<DemonstrationOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

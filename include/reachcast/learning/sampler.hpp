@@ -98,7 +98,7 @@ struct SamplerOptions {
   /// The 2016 code's behaviour: joint limits projected in the fixed-end metric.
   static SamplerOptions original_2016();
   static const OptionTable<SamplerOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint (including a
+  /// @throws OptionError naming the field, its value and the constraint (including a
   /// goal-set tolerance above 5 mm).
   void validate() const;
 };

@@ -64,7 +64,7 @@ struct OptionValue<DofMask> {
       for (int d = 0; d < kNumDof; ++d) {
         if (dof_names()[size_t(d)] == name) mask[d] = found = true;
       }
-      check_option(found, "option '", key, "': '", bounded_text(name),
+      check_option(found, "option '", key, "': '", excerpt(name),
                    "' is not a DoF name, expected all, none, arm or names such as rElbowZ");
     }
     return mask;

@@ -29,7 +29,7 @@ struct ReplanOptions {
   int replan_iterations = 0;
 
   static const OptionTable<ReplanOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 
