@@ -45,7 +45,7 @@ SmoothnessTerm::SmoothnessTerm(const FeatureSetOptions&)
                   Split::uniform) {}
 
 double SmoothnessTerm::fixed_scale(int k, const Configuration&) const {
-  // The "NEW FETURES July" block of the original's smoothness.cpp.
+  // The reference's fixed scales of the eight smoothness features (reference §2.1).
   static const double kScale[8] = {0.1519,          0.0033, 8.17e-07, 8.65e-11,
                                    32.9508 / 100.0, 0.3675, 8.43e-04, 9.62e-08};
   return kScale[k];

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "reachcast/core/assert.hpp"
 #include "reachcast/core/error.hpp"
 
 namespace reachcast {
@@ -12,6 +13,13 @@ struct FeatureCostWorkspace : CostWorkspace {
   Vector phi;
   Trajectory probe;  // the start held for in_collision
 };
+
+// The workspace of this cost, which only its own make_workspace() makes.
+FeatureCostWorkspace* feature_workspace(CostWorkspace* workspace) {
+  REACHCAST_ASSERT(dynamic_cast<FeatureCostWorkspace*>(workspace) != nullptr,
+                   "FeatureCost given a workspace another cost made");
+  return static_cast<FeatureCostWorkspace*>(workspace);
+}
 
 }  // namespace
 
@@ -46,7 +54,7 @@ std::unique_ptr<CostWorkspace> FeatureCost::make_workspace(int num_waypoints) co
 double FeatureCost::evaluate(const Trajectory& trajectory,
                              CostWorkspace* workspace,
                              Eigen::Ref<Vector> per_waypoint) const {
-  auto* ws = static_cast<FeatureCostWorkspace*>(workspace);
+  auto* ws = feature_workspace(workspace);
   double total = features_->evaluate_weighted(trajectory, context_, weights_, &ws->features,
                                               per_waypoint, ws->phi);
   if (options_.control_weight > 0) {
@@ -63,7 +71,7 @@ double FeatureCost::evaluate(const Trajectory& trajectory,
 
 bool FeatureCost::in_collision(const Configuration& q, CostWorkspace* workspace) const {
   if (!features_->checks_collisions()) return false;
-  auto* ws = static_cast<FeatureCostWorkspace*>(workspace);
+  auto* ws = feature_workspace(workspace);
   // Two copies of q one (long) step apart: the first lies outside the contact window, so the
   // obstacle holding the goal is checked too.
   ws->probe.positions.col(0) = q;

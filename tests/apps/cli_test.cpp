@@ -1,10 +1,13 @@
 // The command-line tool as a user runs it: exit codes, one-line errors, output formats.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -69,12 +72,42 @@ void expect_one_line_error(const CliRun& r, const std::string& mentions) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
+// The subcommand names listed under "Subcommands:" in a help text.
+std::vector<std::string> listed_subcommands(const std::string& help) {
+  std::vector<std::string> names;
+  std::istringstream in(help);
+  std::string line;
+  bool in_list = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      in_list = true;
+    } else if (in_list && line.rfind("  ", 0) == 0 && line.find_first_not_of(' ') == 2) {
+      names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    } else if (in_list && !line.empty() && line[0] != ' ') {
+      in_list = false;
+    }
+  }
+  return names;
+}
+
+// Walks the tree of subcommands the help lists, so that a new subcommand is covered by itself.
 TEST(Cli, HelpForEverySubcommand) {
-  for (const char* sub :
-       {"", "inspect", "joints", "limits", "features", "demo", "predict", "learn", "view"}) {
-    const CliRun r = run(std::string(sub) + " --help");
+  std::vector<std::string> pending{""}, seen;
+  while (!pending.empty()) {
+    const std::string sub = pending.back();
+    pending.pop_back();
+    const CliRun r = run(sub + (sub.empty() ? "" : " ") + "--help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_THAT(r.out, HasSubstr("Usage")) << sub;
+    seen.push_back(sub);
+    for (const std::string& child : listed_subcommands(r.out)) {
+      pending.push_back(sub.empty() ? child : sub + " " + child);
+    }
+  }
+  // The walk found the tree: top level, its commands and the experiment protocols.
+  for (const char* expected :
+       {"predict", "learn", "options", "view", "experiment generalization", "experiment merge"}) {
+    EXPECT_NE(std::find(seen.begin(), seen.end(), expected), seen.end()) << expected;
   }
 }
 

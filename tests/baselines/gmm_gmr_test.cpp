@@ -13,6 +13,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
 #include "support/data.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -115,8 +116,8 @@ TEST(GmmGmrPoints, LayoutOfTheCompoundFiles) {
   const Index last = r.num_frames() - 1;
   for (int k = 0; k < kGmmGmrDofs; ++k) {
     const double first = k < 3 ? r.positions(dofs[size_t(k)], 0) : 0.0;
-    EXPECT_NEAR(p(1 + k, 0), k < 3 ? 0.0 : r.positions(dofs[size_t(k)], 0), 1e-12);
-    EXPECT_NEAR(p(1 + k, 99), r.positions(dofs[size_t(k)], last) - first, 1e-12);
+    EXPECT_NEAR(p(1 + k, 0), k < 3 ? 0.0 : r.positions(dofs[size_t(k)], 0), testing::kRoundoff);
+    EXPECT_NEAR(p(1 + k, 99), r.positions(dofs[size_t(k)], last) - first, testing::kRoundoff);
   }
 }
 
@@ -174,7 +175,7 @@ TEST(GmmGmrModel, PredictionStartsAtTheObservedStartAndEndsAtTheClassMean) {
   EXPECT_EQ(recognised, 20);
   ASSERT_EQ(traj.positions.rows(), kNumDof);
   ASSERT_EQ(traj.num_waypoints(), n);
-  EXPECT_NEAR(traj.duration(), observed.duration(), 1e-12);
+  EXPECT_NEAR(traj.duration(), observed.duration(), testing::kRoundoff);
   EXPECT_LT((traj.positions.col(0) - observed.positions.col(0)).norm(), 1e-12);
   for (int dof : {kPelvisRotX, kPelvisRotY, kShoulderTransX, kShoulderTransY, kShoulderTransZ,
                   kArmTrans, kForeArmTrans})
@@ -184,7 +185,7 @@ TEST(GmmGmrModel, PredictionStartsAtTheObservedStartAndEndsAtTheClassMean) {
   const auto& dofs = gmm_gmr_dofs();
   for (int k = 0; k < kGmmGmrDofs; ++k) {
     const double base = k < 3 ? observed.positions(dofs[size_t(k)], 0) : 0.0;
-    EXPECT_NEAR(traj.positions(dofs[size_t(k)], n - 1), base + mean(k, 99), 1e-12);
+    EXPECT_NEAR(traj.positions(dofs[size_t(k)], n - 1), base + mean(k, 99), testing::kRoundoff);
   }
   // The class mean reaches the class goal: the observed goal is within the noise of the data.
   const Index last = observed.num_frames() - 1;

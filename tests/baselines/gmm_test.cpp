@@ -12,6 +12,7 @@
 
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -118,7 +119,7 @@ TEST(GmmFit, OneComponentIsSampleMeanAndPopulationCovariance) {
   const Matrix cov = centred * centred.transpose() / double(x.cols());
   EXPECT_LT((r.mixture.means().col(0) - mean).norm(), 1e-12);
   EXPECT_LT((r.mixture.covariances()[0] - cov).norm(), 1e-9 * cov.norm());
-  EXPECT_NEAR(r.mixture.weights()[0], 1.0, 1e-15);
+  EXPECT_NEAR(r.mixture.weights()[0], 1.0, testing::kUlps);
   EXPECT_NEAR(r.log_likelihood, r.mixture.log_densities(x).sum(),
               1e-9 * std::abs(r.log_likelihood));
 }

@@ -9,6 +9,7 @@
 #include "planning/planning_data.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/model/kinematics.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -51,7 +52,7 @@ TEST(MinJerkTiming, IsTheQuinticFromZeroToOneWithFlatEnds) {
   EXPECT_NEAR((min_jerk_timing(1.0) - min_jerk_timing(1.0 - h)) / h, 0.0, 1e-6);
   // Symmetric about the middle and increasing.
   for (double t = 0.0; t < 1.0; t += 0.01) {
-    EXPECT_NEAR(min_jerk_timing(t) + min_jerk_timing(1.0 - t), 1.0, 1e-12);
+    EXPECT_NEAR(min_jerk_timing(t) + min_jerk_timing(1.0 - t), 1.0, testing::kRoundoff);
     EXPECT_LT(min_jerk_timing(t), min_jerk_timing(t + 0.01));
   }
 }
@@ -63,7 +64,7 @@ TEST_F(MinJerkTest, FollowsTheStraightPalmPathWithABellShapedSpeed) {
     ASSERT_EQ(r.status, "ok") << r.brief_report();
     const Trajectory& t = r.trajectory;
     ASSERT_EQ(t.num_waypoints(), 100);
-    EXPECT_NEAR(t.dt, reach.duration / 99.0, 1e-15);
+    EXPECT_NEAR(t.dt, reach.duration / 99.0, testing::kUlps);
 
     const Vector3 from = palm(model_, reach.start);
     const Matrix path = min_jerk_palm_path(from, reach.goal, 100);
@@ -78,7 +79,7 @@ TEST_F(MinJerkTest, FollowsTheStraightPalmPathWithABellShapedSpeed) {
     }
     // Final palm on the goal.
     EXPECT_LE((palms.back() - reach.goal).norm(), 0.01);
-    EXPECT_NEAR(r.goal_error, (palms.back() - reach.goal).norm(), 1e-12);
+    EXPECT_NEAR(r.goal_error, (palms.back() - reach.goal).norm(), testing::kRoundoff);
 
     // Speed bell: small at both ends, largest near the middle.
     std::vector<double> speed;
@@ -172,7 +173,8 @@ TEST_F(MinJerkTest, GoalBeyondThePelvisHeldArmIsAStatusAndPelvisTranslationReach
   const Prediction held = predict_min_jerk(model_, request);
   EXPECT_EQ(held.status, "goal_not_reached") << held.brief_report();
   EXPECT_NEAR(held.goal_error,
-              (palm(model_, held.trajectory.positions.col(99)) - reach.goal).norm(), 1e-12);
+              (palm(model_, held.trajectory.positions.col(99)) - reach.goal).norm(),
+              testing::kRoundoff);
   EXPECT_TRUE(limits_.contains(held.trajectory.positions.col(99), 1e-12));
   MinJerkOptions options;
   options.movable = min_jerk_dofs();

@@ -9,6 +9,7 @@
 #include "planning/planning_data.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/model/kinematics.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -72,7 +73,7 @@ TEST_F(NearestNeighbourTest, IdenticalMotionComesBackUnchanged) {
     ASSERT_TRUE(r.usable()) << r.brief_report();
     const Trajectory expected = to_trajectory(m.active, request.num_waypoints);
     EXPECT_EQ(r.trajectory.positions, expected.positions) << m.name;  // no retargeting at all
-    EXPECT_NEAR(r.trajectory.dt, expected.dt, 1e-15);
+    EXPECT_NEAR(r.trajectory.dt, expected.dt, testing::kUlps);
     EXPECT_EQ(r.goal_error, 0.0);
   }
 }
@@ -85,7 +86,7 @@ TEST_F(NearestNeighbourTest, UniformTimeScalingKeepsTheWaypoints) {
   request.num_waypoints = 60;
   const Prediction r = predictor.predict(request);
   EXPECT_EQ(r.trajectory.positions, to_trajectory(m.active, 60).positions);
-  EXPECT_NEAR(r.trajectory.duration(), request.duration, 1e-12);
+  EXPECT_NEAR(r.trajectory.duration(), request.duration, testing::kRoundoff);
 }
 
 TEST_F(NearestNeighbourTest, LeaveOneOutExcludesTheNamedMotionAndRetargets) {

@@ -10,6 +10,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/model/kinematics.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -135,16 +136,16 @@ TEST(Dtw, TaskCostRotationTermOnKnownQuaternions) {
   // 90° about z: q = (cos 45°, 0, 0, sin 45°), |⟨q₁,q₂⟩| = cos 45° ⇒ term 0.1·π/4.
   const double half = std::numbers::pi / 4;
   b.palm_pose.col(0) << 0.3, 0.4, 0, std::cos(half), 0, 0, std::sin(half);
-  EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.5 + 0.1 * std::numbers::pi / 4, 1e-15);
+  EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.5 + 0.1 * std::numbers::pi / 4, testing::kUlps);
   // q and −q are the same rotation.
   b.palm_pose.bottomRows(4) *= -1;
-  EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.5 + 0.1 * std::numbers::pi / 4, 1e-15);
+  EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.5 + 0.1 * std::numbers::pi / 4, testing::kUlps);
   // 180° about x: |⟨q₁,q₂⟩| = 0 ⇒ term 0.1·π/2.
   b.palm_pose.col(0) << 0, 0, 0, 0, 1, 0, 0;
-  EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.1 * std::numbers::pi / 2, 1e-15);
+  EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.1 * std::numbers::pi / 2, testing::kUlps);
   // A product slightly above 1 from rounding gives ~0, not NaN.
   b.palm_pose.col(0) << 0, 0, 0, 1 + 1e-15, 0, 0, 0;
-  EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.0, 1e-15);
+  EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.0, testing::kUlps);
   // Nearly equal rotations keep their digits: 1e-7 rad about y costs 0.05e-7.
   b.palm_pose.col(0) << 0, 0, 0, std::cos(0.5e-7), 0, std::sin(0.5e-7), 0;
   EXPECT_NEAR(task_space_distance(a, 0, b, 0), 0.05e-7, 1e-20);

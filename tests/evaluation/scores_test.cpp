@@ -10,6 +10,7 @@
 
 #include "reachcast/core/error.hpp"
 #include "support/data.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -33,8 +34,8 @@ TEST(Summarize, HandComputedSet) {
 }
 
 TEST(SalDifference, PositiveWhenPredictionIsSmoother) {
-  EXPECT_NEAR(sal_difference_percent(-1.8, -2.0), 10.0, 1e-12);
-  EXPECT_NEAR(sal_difference_percent(-2.2, -2.0), -10.0, 1e-12);
+  EXPECT_NEAR(sal_difference_percent(-1.8, -2.0), 10.0, testing::kRoundoff);
+  EXPECT_NEAR(sal_difference_percent(-2.2, -2.0), -10.0, testing::kRoundoff);
   EXPECT_THROW(sal_difference_percent(-1.0, 0.0), InputError);
 }
 

@@ -9,6 +9,7 @@
 
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -99,14 +100,14 @@ TEST(SpectralArcLength, AgreesWithPlainImplementation) {
 
 TEST(SpectralArcLength, ImpulseHasFlatSpectrumAndArcLengthMinusOne) {
   // |V_k| is the same for every k, so the arc is the straight segment of length 1.
-  EXPECT_NEAR(spectral_arc_length({0, 0, 4, 0, 0}, 0.01), -1.0, 1e-12);
+  EXPECT_NEAR(spectral_arc_length({0, 0, 4, 0, 0}, 0.01), -1.0, testing::kRoundoff);
 }
 
 TEST(SpectralArcLength, IsInvariantToAmplitude) {
   const std::vector<double> v = minimum_jerk_speed(1.2);
   std::vector<double> scaled = v;
   for (auto& x : scaled) x *= 37.5;
-  EXPECT_NEAR(spectral_arc_length(scaled, 0.01), spectral_arc_length(v, 0.01), 1e-12);
+  EXPECT_NEAR(spectral_arc_length(scaled, 0.01), spectral_arc_length(v, 0.01), testing::kRoundoff);
 }
 
 TEST(SpectralArcLength, SubmovementsAndNoiseAreLessSmooth) {
@@ -158,11 +159,11 @@ TEST(Sparc, ReferenceValueOfGaussianProfile) {
 }
 
 TEST(Sparc, ImpulseAndScale) {
-  EXPECT_NEAR(sparc({0, 0, 1, 0}, 0.01), -1.0, 1e-12);
+  EXPECT_NEAR(sparc({0, 0, 1, 0}, 0.01), -1.0, testing::kRoundoff);
   const std::vector<double> v = minimum_jerk_speed(0.9);
   std::vector<double> scaled = v;
   for (auto& x : scaled) x *= 0.02;
-  EXPECT_NEAR(sparc(scaled, 0.01), sparc(v, 0.01), 1e-12);
+  EXPECT_NEAR(sparc(scaled, 0.01), sparc(v, 0.01), testing::kRoundoff);
   EXPECT_THROW(sparc({0, 0}, 0.01), InputError);
   EXPECT_THROW(sparc({}, 0.01), InputError);
 }
@@ -202,7 +203,8 @@ TEST(ResampleUniform, InterpolatesLinearlyAndKeepsUniformInput) {
   for (const double t : time) values.push_back(3 - 20 * t);
   const auto out = resample_uniform(time, values, 0.01);
   ASSERT_EQ(out.size(), 5u);  // 0, 0.01, ..., 0.04
-  for (size_t k = 0; k < out.size(); ++k) EXPECT_NEAR(out[k], 3 - 20 * 0.01 * double(k), 1e-12);
+  for (size_t k = 0; k < out.size(); ++k)
+    EXPECT_NEAR(out[k], 3 - 20 * 0.01 * double(k), testing::kRoundoff);
 
   std::vector<double> uniform_time, uniform_values;
   for (int k = 0; k <= 150; ++k) {

@@ -12,6 +12,7 @@
 #include "reachcast/core/error.hpp"
 #include "support/data.hpp"
 #include "support/sanitizer.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -85,7 +86,8 @@ TEST(RecoveryTest, LearnedWeightsPredictAsWellAsTheTrueOnes) {
   ASSERT_FALSE(result.cosines.empty());
   EXPECT_EQ(result.cosines.front().group, "all");
   const Vector& t = result.true_weights;
-  EXPECT_NEAR(result.uniform_cosine(), t.sum() / (std::sqrt(double(t.size())) * t.norm()), 1e-12);
+  EXPECT_NEAR(result.uniform_cosine(), t.sum() / (std::sqrt(double(t.size())) * t.norm()),
+              testing::kRoundoff);
   int asserted = 0;
   for (const GroupCosine& g : result.cosines) {
     if (g.group != "posture" && g.group != "distance") continue;

@@ -11,6 +11,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "support/data.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -68,15 +69,15 @@ TEST(Interference, SameFrameDistanceOfPartnerBodyToActiveHand) {
   // Active hand moves along x; the partner stands still at (1, 1, 0).
   Matrix active = points_at({{0, 0, 0}, {0.5, 0, 0}, {1, 0, 0}});
   Matrix partner = points_at({{1, 1, 0}, {1, 1, 0}, {1, 1, 0}});
-  EXPECT_NEAR(partner_hand_distance(active, partner), 1.0, 1e-12);
+  EXPECT_NEAR(partner_hand_distance(active, partner), 1.0, testing::kRoundoff);
   // Only the active wrist and palm count: an active elbow next to the partner does not.
   active.block<3, 1>(3 * int(Point::elbow), 1) = Vector3(1, 1, 0);
-  EXPECT_NEAR(partner_hand_distance(active, partner), 1.0, 1e-12);
+  EXPECT_NEAR(partner_hand_distance(active, partner), 1.0, testing::kRoundoff);
   // The partner's torso does not count either (pelvis, shoulder, elbow, wrist, palm do).
   partner.block<3, 1>(3 * int(Point::torso), 0) = Vector3(0, 0, 0.01);
-  EXPECT_NEAR(partner_hand_distance(active, partner), 1.0, 1e-12);
+  EXPECT_NEAR(partner_hand_distance(active, partner), 1.0, testing::kRoundoff);
   partner.block<3, 1>(3 * int(Point::elbow), 0) = Vector3(0, 0, 0.2);
-  EXPECT_NEAR(partner_hand_distance(active, partner), 0.2, 1e-12);
+  EXPECT_NEAR(partner_hand_distance(active, partner), 0.2, testing::kRoundoff);
   // Same frame only: the partner's palm at frame 2 where the active palm was at frame 0.
   Matrix later = points_at({{5, 5, 5}, {5, 5, 5}, {0, 0, 0.05}});
   EXPECT_GT(partner_hand_distance(points_at({{0, 0, 0}, {3, 0, 0}, {6, 0, 0}}), later), 1.0);
@@ -96,7 +97,7 @@ TEST(Interference, RecordedPairs) {
   const auto pairs = pair_folders((dir / "human_one").string(), (dir / "human_two").string());
   const LoadedPair p = load_pair(pairs.front());
   // Against itself the distance is 0 (the hand is where the hand is).
-  EXPECT_NEAR(partner_hand_distance(model, p.active, p.active), 0.0, 1e-12);
+  EXPECT_NEAR(partner_hand_distance(model, p.active, p.active), 0.0, testing::kRoundoff);
   // A partner moved 5 m away is far.
   Recording far = p.partner;
   far.positions.row(0).array() += 5.0;  // PelvisTransX

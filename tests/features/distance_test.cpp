@@ -8,6 +8,7 @@
 
 #include "feature_test_support.hpp"
 #include "reachcast/core/random.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -53,7 +54,7 @@ TEST(Distance, PartnerShiftedByHalfAMetreGivesKnownPelvisTerm) {
   c.partner = partner(p);
   const Vector phi = evaluate(set, constant(q, n, dt), c);
   EXPECT_NEAR(feature(set, phi, "distance/pelvis-pelvis"),
-              n * dt * 5.0 * std::pow(6.0, -0.5 / 0.16), 1e-12);
+              n * dt * 5.0 * std::pow(6.0, -0.5 / 0.16), testing::kRoundoff);
   // Beyond 0.8 m nothing counts.
   p[dof::kPelvisTransX] += 5.0;
   c.partner = partner(p);
@@ -89,7 +90,7 @@ TEST(Distance, AllSixteenTermsMatchDirectForwardKinematics) {
         expected += reference_distance_map((a.point(points[pa]) - b.point(points[pb])).norm()) * dt;
       }
       const std::string name = std::string("distance/") + names[pa] + "-" + names[pb];
-      EXPECT_NEAR(phi[set.index(name)], expected, 1e-12) << name;
+      EXPECT_NEAR(phi[set.index(name)], expected, testing::kRoundoff) << name;
       nonzero += expected > 0;
     }
   }

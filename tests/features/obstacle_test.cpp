@@ -8,6 +8,7 @@
 
 #include "feature_test_support.hpp"
 #include "reachcast/core/random.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -68,9 +69,9 @@ TEST(Obstacle, PotentialIsTheChompPotential) {
   const double eps = 0.04;
   EXPECT_EQ(obstacle_potential(0.05, eps), 0.0);
   EXPECT_EQ(obstacle_potential(eps, eps), 0.0);
-  EXPECT_NEAR(obstacle_potential(0.01, eps), 0.03 * 0.03 / 0.08, 1e-15);
-  EXPECT_NEAR(obstacle_potential(0.0, eps), 0.02, 1e-15);
-  EXPECT_NEAR(obstacle_potential(-0.1, eps), 0.12, 1e-15);
+  EXPECT_NEAR(obstacle_potential(0.01, eps), 0.03 * 0.03 / 0.08, testing::kUlps);
+  EXPECT_NEAR(obstacle_potential(0.0, eps), 0.02, testing::kUlps);
+  EXPECT_NEAR(obstacle_potential(-0.1, eps), 0.12, testing::kUlps);
 }
 
 TEST(Obstacle, ZeroFarAwayPositiveInsideABox) {
@@ -136,7 +137,7 @@ TEST(Obstacle, BroadPhaseMatchesBruteForce) {
     bool hit = false;
     std::vector<double> depth;
     const double expected = brute_force_obstacle(t, c, 0.04, &hit, &depth);
-    EXPECT_NEAR(feature(set, phi, "obstacle/penetration"), expected, 1e-12) << trial;
+    EXPECT_NEAR(feature(set, phi, "obstacle/penetration"), expected, testing::kRoundoff) << trial;
     EXPECT_EQ(ws.in_collision, hit) << trial;
     EXPECT_EQ(ws.penetration, depth) << trial;
     collisions += hit;
@@ -168,18 +169,18 @@ TEST(Obstacle, ContactRuleRemovesHandCostAtGoalOnlyAtTheEnd) {
   set.evaluate_weighted(t, c, w, &ws, per, phi);
   const double full = per[0];
   ASSERT_GT(full, 0.0);
-  for (int i = 0; i < n; ++i) EXPECT_NEAR(per[i], full, 1e-15);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(per[i], full, testing::kUlps);
 
   c.contact.enabled = true;
   const double total = set.evaluate_weighted(t, c, w, &ws, per, phi);
-  for (int i = 0; i < n; ++i) EXPECT_NEAR(per[i], i < 5 ? full : 0.0, 1e-15) << i;
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(per[i], i < 5 ? full : 0.0, testing::kUlps) << i;
   EXPECT_NEAR(total, 5 * full, 1e-14);
   EXPECT_TRUE(ws.in_collision);  // the early waypoints still penetrate
 
   // Another obstacle index is not exempt.
   c.goal_obstacle = -1;
   set.evaluate_weighted(t, c, w, &ws, per, phi);
-  EXPECT_NEAR(per[n - 1], full, 1e-15);
+  EXPECT_NEAR(per[n - 1], full, testing::kUlps);
 }
 
 // A robot-like partner made of one box: the arm costs and collides as with the same box in the
@@ -228,7 +229,7 @@ TEST(Obstacle, ForecastMatchesBruteForcePerWaypoint) {
   set.evaluate(t, c, &ws, phi);
   bool hit = false;
   std::vector<double> depth;
-  EXPECT_NEAR(phi[0], brute_force_obstacle(t, c, 0.04, &hit, &depth), 1e-12);
+  EXPECT_NEAR(phi[0], brute_force_obstacle(t, c, 0.04, &hit, &depth), testing::kRoundoff);
   EXPECT_TRUE(hit);
   EXPECT_EQ(ws.in_collision, hit);
   EXPECT_EQ(ws.penetration, depth);

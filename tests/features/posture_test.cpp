@@ -7,6 +7,7 @@
 
 #include "feature_test_support.hpp"
 #include "reachcast/core/error.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -38,16 +39,16 @@ TEST(Posture, OffsetOnOneDofGivesNdtDelta) {
     q[d] += delta;
     Vector phi = evaluate(set, constant(q, n, dt), base_context());
     for (int k = 0; k < set.size(); ++k) {
-      EXPECT_NEAR(phi[k], k == m ? n * dt * std::abs(delta) : 0.0, 1e-12);
+      EXPECT_NEAR(phi[k], k == m ? n * dt * std::abs(delta) : 0.0, testing::kRoundoff);
     }
     // Circular DoFs: a full turn changes nothing.
     ASSERT_TRUE(model().is_circular(d));
     q[d] += 2 * kPi;
     phi = evaluate(set, constant(q, n, dt), base_context());
-    EXPECT_NEAR(phi[m], n * dt * std::abs(delta), 1e-12);
+    EXPECT_NEAR(phi[m], n * dt * std::abs(delta), testing::kRoundoff);
     q[d] -= 6 * kPi;
     phi = evaluate(set, constant(q, n, dt), base_context());
-    EXPECT_NEAR(phi[m], n * dt * std::abs(delta), 1e-12);
+    EXPECT_NEAR(phi[m], n * dt * std::abs(delta), testing::kRoundoff);
   }
 }
 

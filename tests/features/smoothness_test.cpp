@@ -6,6 +6,7 @@
 
 #include "feature_test_support.hpp"
 #include "reachcast/core/random.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -67,7 +68,7 @@ TEST(Smoothness, ConstantVelocityLineMatchesHandComputedStencils) {
   c.history.resize(kNumDof, 5);
   for (int k = 0; k < 5; ++k) c.history.col(k) = q0 + v * ((k - 5) * dt);
   Vector phi = evaluate(set, t, c);
-  EXPECT_NEAR(feature(set, phi, "smoothness/config_length"), (n - 1) * s2, 1e-12);
+  EXPECT_NEAR(feature(set, phi, "smoothness/config_length"), (n - 1) * s2, testing::kRoundoff);
   EXPECT_NEAR(feature(set, phi, "smoothness/config_velocity"), dt * v2 * ((n - 1) + 0.25), 1e-10);
   EXPECT_NEAR(feature(set, phi, "smoothness/config_acceleration"), 2.0 * v2 / (9.0 * dt), 1e-8);
   EXPECT_NEAR(feature(set, phi, "smoothness/config_jerk"), v2 / (18.0 * dt * dt * dt), 1e-5);
@@ -103,7 +104,8 @@ TEST(Smoothness, PelvisTranslationGivesStraightWristLine) {
   }
   const Vector phi = evaluate(set, t, c);
   const double v2 = speed * speed;
-  EXPECT_NEAR(feature(set, phi, "smoothness/task_length"), (n - 1) * speed * dt, 1e-12);
+  EXPECT_NEAR(feature(set, phi, "smoothness/task_length"), (n - 1) * speed * dt,
+              testing::kRoundoff);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_velocity"), dt * v2 * ((n - 1) + 0.25), 1e-10);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_acceleration"), 2.0 * v2 / (9.0 * dt), 1e-8);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_jerk"), v2 / (18.0 * dt * dt * dt), 1e-6);
@@ -143,7 +145,7 @@ TEST(Smoothness, ConfigLengthOfKnownSequenceIsSumOfSquaredIncrements) {
   t.positions.col(2) = t.positions.col(1);
   t.positions(0, 2) = 0.3;
   const Vector phi = evaluate(set, t, base_context());
-  EXPECT_NEAR(feature(set, phi, "smoothness/config_length"), 0.01 + 0.04 + 0.09, 1e-15);
+  EXPECT_NEAR(feature(set, phi, "smoothness/config_length"), 0.01 + 0.04 + 0.09, testing::kUlps);
 }
 
 // Independent re-implementation of the task-space terms on a random smooth trajectory with
@@ -190,7 +192,7 @@ TEST(Smoothness, TaskTermsMatchDirectImplementation) {
     const Vector next = j + 1 < h + n ? Vector(all.col(j + 1)) : Vector(all.col(h + n - 1));
     cfg_vel += ((next - all.col(j - 1)) / (2 * dt)).squaredNorm() * dt;
   }
-  EXPECT_NEAR(feature(set, phi, "smoothness/task_length"), length, 1e-12);
+  EXPECT_NEAR(feature(set, phi, "smoothness/task_length"), length, testing::kRoundoff);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_velocity"), vel, 1e-9 * vel);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_acceleration"), acc, 1e-9 * acc);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_jerk"), jerk, 1e-8 * jerk);

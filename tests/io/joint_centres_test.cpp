@@ -10,6 +10,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "support/data.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -39,7 +40,7 @@ TEST(ReadJointCentreCsv, ReadsUolaAndRejectsBadInput) {
   ASSERT_EQ(r.num_frames(), Index(rows.size()));
   EXPECT_EQ(r.marker(2).z(), rows[2][11]);
   EXPECT_EQ(r.elbow(0).x(), rows[0][3]);
-  EXPECT_NEAR(r.time.back(), double(rows.size() - 1) / 120, 1e-12);
+  EXPECT_NEAR(r.time.back(), double(rows.size() - 1) / 120, testing::kRoundoff);
 
   const fs::path dir = fs::temp_directory_path() / "reachcast_io_joint_centres_test";
   fs::create_directories(dir);
@@ -122,7 +123,8 @@ TEST(FitConfigurations, RecoversSyntheticJointCentres) {
     // The pelvis, lengths and offsets are those of the truth (same torso and
     // shoulder offsets).
     EXPECT_LT((r.positions.col(f).head<3>() - truth[size_t(f)].head<3>()).norm(), 1e-9);
-    EXPECT_NEAR(r.positions(dof::kArmTrans, f), truth[size_t(f)][dof::kArmTrans], 1e-12);
+    EXPECT_NEAR(r.positions(dof::kArmTrans, f), truth[size_t(f)][dof::kArmTrans],
+                testing::kRoundoff);
   }
 }
 

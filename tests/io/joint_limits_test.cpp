@@ -12,6 +12,7 @@
 #include "reachcast/core/random.hpp"
 #include "reachcast/io/recording.hpp"
 #include "support/data.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -34,7 +35,7 @@ TEST(WrapInto, LandsInHalfOpenWindowByWholeTurns) {
     EXPECT_GE(w, lower);
     EXPECT_LT(w, lower + 2 * kPi);
     const double turns = (w - angle) / (2 * kPi);
-    EXPECT_NEAR(turns, std::round(turns), 1e-12);
+    EXPECT_NEAR(turns, std::round(turns), testing::kRoundoff);
   }
   EXPECT_EQ(wrap_into(-kPi, -kPi), -kPi);
   EXPECT_LT(wrap_into(kPi, -kPi), kPi);
@@ -63,19 +64,19 @@ TEST(DeriveJointLimits, ArcsMarginsAndUnbounded) {
   const JointLimits l = derive_joint_limits({recording_of(q)}, model(), 0.02, 0.05);
   EXPECT_NEAR(l.lower[dof::kPelvisTransZ], 1.0 - 0.02,
               1e-12);  // 5 % of 0.2 < 0.02
-  EXPECT_NEAR(l.upper[dof::kPelvisTransZ], 1.2 + 0.02, 1e-12);
+  EXPECT_NEAR(l.upper[dof::kPelvisTransZ], 1.2 + 0.02, testing::kRoundoff);
   EXPECT_FALSE(l.circular[dof::kPelvisTransZ]);
   EXPECT_TRUE(l.bounded[dof::kPelvisRotX]);
-  EXPECT_NEAR(l.lower[dof::kPelvisRotX], -0.02, 1e-12);
-  EXPECT_NEAR(l.upper[dof::kPelvisRotX], 0.02, 1e-12);
+  EXPECT_NEAR(l.lower[dof::kPelvisRotX], -0.02, testing::kRoundoff);
+  EXPECT_NEAR(l.upper[dof::kPelvisRotX], 0.02, testing::kRoundoff);
   EXPECT_TRUE(l.circular[dof::kWristZ]);
   EXPECT_GT(l.lower[dof::kWristZ], -kPi);
   EXPECT_LE(l.lower[dof::kWristZ], kPi);
   EXPECT_NEAR(l.lower[dof::kWristZ], 2.8 - 0.04, 1e-9);
   EXPECT_NEAR(l.upper[dof::kWristZ], 3.6 + 0.04, 1e-9);
   EXPECT_FALSE(l.bounded[dof::kElbowY]);
-  EXPECT_NEAR(l.range()[dof::kElbowY], 2 * kPi, 1e-15);
-  EXPECT_NEAR(l.lower[dof::kShoulderX], -1.0 - 0.025, 1e-12);
+  EXPECT_NEAR(l.range()[dof::kElbowY], 2 * kPi, testing::kUlps);
+  EXPECT_NEAR(l.lower[dof::kShoulderX], -1.0 - 0.025, testing::kRoundoff);
   // The same data read as angles in (−π, π] is covered once wrapped into the
   // limits.
   Matrix wrapped = q;
@@ -83,7 +84,7 @@ TEST(DeriveJointLimits, ArcsMarginsAndUnbounded) {
     wrapped(dof::kWristZ, f) = std::remainder(q(dof::kWristZ, f), 2 * kPi);
   EXPECT_LT(wrapped(dof::kWristZ, 199), 0);
   const Recording w = wrap_into_limits(recording_of(wrapped.rightCols(1)), l);
-  EXPECT_NEAR(w.positions(dof::kWristZ, 0), 3.6, 1e-12);
+  EXPECT_NEAR(w.positions(dof::kWristZ, 0), 3.6, testing::kRoundoff);
   for (int f = 0; f < 200; ++f) EXPECT_TRUE(l.contains(q.col(f))) << f;
   EXPECT_THROW(derive_joint_limits({}, model()), InputError);
   EXPECT_THROW(derive_joint_limits({recording_of(q)}, model(), -1.0), std::invalid_argument);
@@ -106,7 +107,7 @@ TEST(JointLimits, ContainsClampRange) {
   EXPECT_EQ(c[4], 100.0);
   EXPECT_TRUE(l.contains(c));
   EXPECT_EQ(l.range()[0], 3.0);
-  EXPECT_NEAR(l.range()[4], 2 * kPi, 1e-15);
+  EXPECT_NEAR(l.range()[4], 2 * kPi, testing::kUlps);
 }
 
 // Limits from the training folder cover every training frame once each
@@ -139,7 +140,8 @@ TEST(DeriveJointLimits, TrainingLimitsContainEveryTrainingFrame) {
     }
   }
   EXPECT_TRUE(limits.bounded[dof::kPelvisRotX]);
-  EXPECT_NEAR(limits.upper[dof::kPelvisRotX] - limits.lower[dof::kPelvisRotX], 0.04, 1e-12);
+  EXPECT_NEAR(limits.upper[dof::kPelvisRotX] - limits.lower[dof::kPelvisRotX], 0.04,
+              testing::kRoundoff);
 }
 
 class LimitsFile : public ::testing::Test {

@@ -12,6 +12,7 @@
 #include "reachcast/core/random.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "support/data.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -158,9 +159,9 @@ TEST(ReadConfigurationCsv, AcceptsNonZeroFirstStepAndFinalLineWithoutNewline) {
   const Recording r = read_configuration_csv(p);
   ASSERT_EQ(r.num_frames(), 3);
   EXPECT_EQ(r.time[0], 0.0);  // the first row's step is ignored
-  EXPECT_NEAR(r.time[2], 0.03, 1e-15);
-  EXPECT_NEAR(r.report.dt_min, 0.01, 1e-15);
-  EXPECT_NEAR(r.report.dt_max, 0.02, 1e-15);
+  EXPECT_NEAR(r.time[2], 0.03, testing::kUlps);
+  EXPECT_NEAR(r.report.dt_min, 0.01, testing::kUlps);
+  EXPECT_NEAR(r.report.dt_max, 0.02, testing::kUlps);
   EXPECT_DOUBLE_EQ(r.positions(dof::kShoulderY1, 0), 0.17);  // column 17
 }
 
@@ -209,7 +210,8 @@ TEST(WriteConfigurationCsv, RoundTripIsExact) {
     const Recording r = read_configuration_csv(p, options);
     ASSERT_EQ(r.num_frames(), t.num_waypoints());
     EXPECT_LT((r.positions - t.positions).cwiseAbs().maxCoeff(), 1e-12);
-    for (Index k = 0; k < r.num_frames(); ++k) EXPECT_NEAR(r.time[size_t(k)], k * t.dt, 1e-12);
+    for (Index k = 0; k < r.num_frames(); ++k)
+      EXPECT_NEAR(r.time[size_t(k)], k * t.dt, testing::kRoundoff);
     EXPECT_EQ(r.report.repairs(), 0);
   }
   // Random values (not a motion) round-trip bit for bit when read raw.
@@ -256,7 +258,7 @@ TEST(Resample, LinearMotionStaysLinearAndKeepsEndpoints) {
     for (size_t k = 0; k < s.time.size(); ++k) {
       EXPECT_LT((s.positions.col(Index(k)) - (a + b * s.time[k])).norm(), 1e-12);
       if (k + 1 < s.time.size()) {
-        EXPECT_NEAR(s.time[k], double(k) * dt, 1e-12);
+        EXPECT_NEAR(s.time[k], double(k) * dt, testing::kRoundoff);
       }
     }
     const double last_step = s.time.back() - s.time[s.time.size() - 2];
@@ -266,7 +268,7 @@ TEST(Resample, LinearMotionStaysLinearAndKeepsEndpoints) {
   }
   const Trajectory t = to_trajectory(r, 100);
   EXPECT_EQ(t.num_waypoints(), 100);
-  EXPECT_NEAR(t.duration(), r.duration(), 1e-12);
+  EXPECT_NEAR(t.duration(), r.duration(), testing::kRoundoff);
   for (Index k = 0; k < 100; ++k) {
     EXPECT_LT((t.positions.col(k) - (a + b * (double(k) * t.dt))).norm(), 1e-12);
   }

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "reachcast/core/error.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -76,7 +77,7 @@ TEST(CrossValidationTest, PicksAListedRegulariserDeterministicallyForAnyThreadCo
   }
   // θ = 1e6 forces w = 0: every sample then has the demonstration's probability, so the held-out
   // loss is exactly log(1 + S) per demonstration; informative data do better.
-  EXPECT_NEAR(a.curve.back().mean_loss, std::log(21.0), 1e-12);
+  EXPECT_NEAR(a.curve.back().mean_loss, std::log(21.0), testing::kRoundoff);
   EXPECT_LT(a.curve[a.best_index].mean_loss, std::log(21.0));
   EXPECT_NE(a.best_regularizer, 1e6);
 
@@ -103,7 +104,7 @@ TEST(CrossValidationTest, TiesGoToTheLargerRegulariser) {
   const CrossValidationResult r = cross_validate(data, options);
   ASSERT_EQ(r.status, CrossValidationResult::Status::ok);
   EXPECT_EQ(r.best_regularizer, 100.0);
-  for (const auto& p : r.curve) EXPECT_NEAR(p.mean_loss, std::log(5.0), 1e-12);
+  for (const auto& p : r.curve) EXPECT_NEAR(p.mean_loss, std::log(5.0), testing::kRoundoff);
 }
 
 TEST(CrossValidationTest, OneGroupIsAStatus) {

@@ -11,6 +11,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "support/data.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -59,7 +60,8 @@ TEST(DemonstrationTest, StartTimesFollowTheCutRule) {
   options.cut = true;
   const auto starts = demonstration_start_times(1.25, options);
   ASSERT_EQ(starts.size(), 5u);
-  for (std::size_t k = 0; k < starts.size(); ++k) EXPECT_NEAR(starts[k], 0.1 * double(k), 1e-12);
+  for (std::size_t k = 0; k < starts.size(); ++k)
+    EXPECT_NEAR(starts[k], 0.1 * double(k), testing::kRoundoff);
   // The boundary counts: with 1.2 s the cut at 0.4 s leaves exactly 0.8 s.
   EXPECT_EQ(demonstration_start_times(1.2, options).size(), 5u);
   // A motion shorter than min_remaining is still one demonstration (the whole motion).
@@ -83,10 +85,10 @@ TEST(DemonstrationTest, CutsASyntheticRecordingOfKnownDuration) {
     const Demonstration& d = demos[k];
     SCOPED_TRACE(d.name);
     EXPECT_EQ(d.group, 7);
-    EXPECT_NEAR(d.start_time, 0.1 * double(k), 1e-12);
-    EXPECT_NEAR(d.duration, 1.25 - d.start_time, 1e-12);
+    EXPECT_NEAR(d.start_time, 0.1 * double(k), testing::kRoundoff);
+    EXPECT_NEAR(d.duration, 1.25 - d.start_time, testing::kRoundoff);
     ASSERT_EQ(d.trajectory.num_waypoints(), 100);
-    EXPECT_NEAR(d.trajectory.duration(), d.duration, 1e-12);
+    EXPECT_NEAR(d.trajectory.duration(), d.duration, testing::kRoundoff);
     // Same goal for every sub-motion: the palm at the motion's last frame.
     EXPECT_LT((d.goal - fk.point(Point::palm)).norm(), 1e-12);
     // Waypoints are the recording at their times.

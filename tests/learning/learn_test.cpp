@@ -58,12 +58,12 @@ TEST(LearnTest, ThreePairsGiveFiniteNonNegativeWeightsThatRoundTripWithTheirLimi
   EXPECT_EQ(result.samples.attempts, result.samples.accepted + result.samples.rejected_collision +
                                          result.samples.rejected_projection);
   EXPECT_TRUE(result.regularizer_auto);
-  // "auto" picks a candidate of the sweep.
+  // Three pairs are three groups to hold out: "auto" picks a candidate of the sweep.
   const auto& sweep = options.cross_validation.regularizers;
-  if (result.cross_validation.status == CrossValidationResult::Status::ok) {
-    EXPECT_NE(std::find(sweep.begin(), sweep.end(), result.regularizer), sweep.end());
-    EXPECT_EQ(result.cross_validation.curve.size(), sweep.size());
-  }
+  ASSERT_EQ(result.cross_validation.status, CrossValidationResult::Status::ok)
+      << result.cross_validation.message;
+  EXPECT_NE(std::find(sweep.begin(), sweep.end(), result.regularizer), sweep.end());
+  EXPECT_EQ(result.cross_validation.curve.size(), sweep.size());
 
   ASSERT_EQ(result.weights.weights.size(), FeatureSet{}.names().size());
   for (const auto& [name, w] : result.weights.weights) {

@@ -9,6 +9,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/planning/ik.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -160,7 +161,7 @@ TEST_F(GoalSetProjectionTest, LimitColumnsAreZeroedWhenTheStepWouldLeaveTheBound
   Eigen::Matrix<double, 3, kNumDof> j;
   palm_jacobian(model_, fk, &j);
   const Vector3 error = fk.point(Point::palm) - reach_.goal;
-  EXPECT_NEAR(e, error.norm(), 1e-12);
+  EXPECT_NEAR(e, error.norm(), testing::kRoundoff);
   EXPECT_LT((j * limited_step.col(99) + error).norm(), 1e-9);
 }
 

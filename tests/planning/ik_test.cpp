@@ -7,6 +7,7 @@
 
 #include "planning/planning_data.hpp"
 #include "reachcast/core/error.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -131,7 +132,7 @@ TEST(Ik, StraightLineSeedWithMinimumJerkTiming) {
       EXPECT_GE(d.dot(dir), (mj.positions.col(i - 1) - a).dot(dir)) << i;
     }
     const Configuration mirrored = mj.positions.col(n - 1 - i) - a;
-    EXPECT_NEAR(d.dot(dir) + mirrored.dot(dir), (b - a).norm(), 1e-12) << i;
+    EXPECT_NEAR(d.dot(dir) + mirrored.dot(dir), (b - a).norm(), testing::kRoundoff) << i;
   }
   // At rest at both ends: the first and last steps are far below the uniform line's.
   const double step = (uniform.positions.col(1) - a).norm();

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "reachcast/core/random.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -239,7 +240,7 @@ TEST(Metric, SmoothingMatrixColumnsPeakAtOneOverN) {
   const TrajectoryMetric m = TrajectoryMetric::stomp(100);
   const Matrix mm = m.smoothing_matrix();
   const int N = m.num_waypoints();
-  for (int p = 1; p < N; ++p) EXPECT_NEAR(mm.col(p).cwiseAbs().maxCoeff(), 1.0 / N, 1e-15);
+  for (int p = 1; p < N; ++p) EXPECT_NEAR(mm.col(p).cwiseAbs().maxCoeff(), 1.0 / N, testing::kUlps);
   EXPECT_EQ(mm.col(0).cwiseAbs().maxCoeff(), 0.0);
   // smooth() applies M to each row.
   RandomStream rng(2);

@@ -1,5 +1,6 @@
 #include "reachcast/planning/stomp.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include "reachcast/core/parallel.hpp"
 #include "reachcast/planning/feature_cost.hpp"
 #include "reachcast/scene/scene.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -100,7 +102,7 @@ TEST(Stomp, FixedEndQuadraticCostRecoversTheKnownOptimum) {
   EXPECT_EQ(r.trajectory.positions.col(39), bent.positions.col(39));  // the end is held
 }
 
-// Issue #3: with no obstacle and no partner, the minimum-acceleration path between held ends is the
+// With no obstacle and no partner, the minimum-acceleration path between held ends is the
 // straight line (cost 0), and STOMP recovers it from a sine-bent start on a planar 2-DoF problem.
 // It needs HeldEnd::free_velocity: the original's metric keeps the seed's end velocities, and
 // stalls at the parabola with the sine's end slopes (~80 % of the bend, ~80 % of the cost).
@@ -159,7 +161,7 @@ TEST(Stomp, PlanarMinimumAccelerationPathIsRecoveredFromABentStart) {
   }
 }
 
-TEST_F(StompRealReach, ReachesTheGoalWithinLimitsAndBestCostNeverIncreases) {
+TEST_F(StompRealReach, ReachesTheGoalWithinLimitsAndReturnsItsBestIterate) {
   const GoalSetStomp stomp(model_, options_);
   const StompResult r = stomp.plan(problem_, *cost_);
   ASSERT_TRUE(r.usable()) << r.brief_report();
@@ -167,11 +169,16 @@ TEST_F(StompRealReach, ReachesTheGoalWithinLimitsAndBestCostNeverIncreases) {
   EXPECT_LE(r.goal_error, 0.01);
   EXPECT_LE((palm(model_, r.trajectory.positions.col(99)) - reach_.goal).norm(), 0.01);
   EXPECT_EQ(r.trajectory.positions.col(0), reach_.start);
-  EXPECT_NEAR(r.trajectory.duration(), reach_.duration, 1e-12);
+  EXPECT_NEAR(r.trajectory.duration(), reach_.duration, testing::kRoundoff);
   for (int i = 0; i < r.trajectory.num_waypoints(); ++i) {
     EXPECT_TRUE(limits_.contains(r.trajectory.positions.col(i))) << "waypoint " << i;
   }
+  // The returned plan is the best iterate: its cost is the last best cost and one of the iterates'
+  // costs, and the best never increases.
   ASSERT_EQ(int(r.best_cost_history.size()), r.iterations + 1);
+  ASSERT_EQ(r.cost_history.size(), r.best_cost_history.size());
+  EXPECT_EQ(r.best_cost_history.back(), r.cost);
+  EXPECT_NE(std::find(r.cost_history.begin(), r.cost_history.end(), r.cost), r.cost_history.end());
   for (size_t i = 1; i < r.best_cost_history.size(); ++i) {
     EXPECT_LE(r.best_cost_history[i], r.best_cost_history[i - 1]);
   }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "reachcast/core/random.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -166,7 +167,8 @@ TEST(Geometry, DistanceIsOneLipschitzAndZeroOnTheSurface) {
     }
     const Sampled s = sample(o, 0.02);
     for (const Vector3& local : s.surface) {
-      EXPECT_NEAR(o.signed_distance(o.position + o.rotation * local), 0.0, 1e-12) << o.name;
+      EXPECT_NEAR(o.signed_distance(o.position + o.rotation * local), 0.0, testing::kRoundoff)
+          << o.name;
     }
   }
 }
@@ -203,7 +205,8 @@ TEST(Geometry, RigidMotionOfPointAndObstacleKeepsTheDistance) {
       Obstacle moved = o;
       moved.position = r * o.position + t;
       moved.rotation = r * o.rotation;
-      EXPECT_NEAR(moved.signed_distance(r * p + t), o.signed_distance(p), 1e-12) << o.name;
+      EXPECT_NEAR(moved.signed_distance(r * p + t), o.signed_distance(p), testing::kRoundoff)
+          << o.name;
     }
   }
 }
@@ -215,7 +218,7 @@ TEST(Geometry, CapsuleStructAgreesWithCapsuleObstacle) {
   const Capsule c{o.position - half, o.position + half, o.radius};
   for (int trial = 0; trial < 500; ++trial) {
     const Vector3 p = o.position + random_vector(rng, 0.3);
-    EXPECT_NEAR(signed_distance(c, p), o.signed_distance(p), 1e-12);
+    EXPECT_NEAR(signed_distance(c, p), o.signed_distance(p), testing::kRoundoff);
   }
 }
 
@@ -231,9 +234,9 @@ TEST(Geometry, DegenerateShapesGiveFiniteDistances) {
   point_capsule.shape = ShapeType::capsule;
   for (int trial = 0; trial < 200; ++trial) {
     const Vector3 p = centre + random_vector(rng, 0.3);
-    EXPECT_NEAR(signed_distance(ball, p), signed_distance(sphere, p), 1e-15);
+    EXPECT_NEAR(signed_distance(ball, p), signed_distance(sphere, p), testing::kUlps);
     for (const Obstacle* o : {&point_box, &point_cylinder, &point_capsule}) {
-      EXPECT_NEAR(o->signed_distance(p), (p - centre).norm(), 1e-15);
+      EXPECT_NEAR(o->signed_distance(p), (p - centre).norm(), testing::kUlps);
     }
   }
   // Exactly at the degenerate centre: no 0/0.
@@ -246,7 +249,7 @@ TEST(Geometry, DegenerateShapesGiveFiniteDistances) {
   Obstacle plate = point_box;
   plate.size = Vector3(0.2, 0.2, 0.0);
   EXPECT_EQ(plate.signed_distance(centre + Vector3(0.05, 0, 0)), 0.0);
-  EXPECT_NEAR(plate.signed_distance(centre + Vector3(0.05, 0, 0.3)), 0.3, 1e-15);
+  EXPECT_NEAR(plate.signed_distance(centre + Vector3(0.05, 0, 0.3)), 0.3, testing::kUlps);
 }
 
 // URDF convention: R = Rz(yaw)·Ry(pitch)·Rx(roll), checked against written-out elementary matrices.
@@ -272,8 +275,8 @@ TEST(Geometry, RollPitchYawFollowsUrdf) {
   Obstacle bar;
   bar.size = Vector3(1.0, 0.1, 0.1);
   bar.rotation = rotation_from_rpy(0, 0, 0.5 * kPi);
-  EXPECT_NEAR(bar.signed_distance(Vector3(0, 0.7, 0)), 0.2, 1e-12);
-  EXPECT_NEAR(bar.signed_distance(Vector3(0.7, 0, 0)), 0.65, 1e-12);
+  EXPECT_NEAR(bar.signed_distance(Vector3(0, 0.7, 0)), 0.2, testing::kRoundoff);
+  EXPECT_NEAR(bar.signed_distance(Vector3(0.7, 0, 0)), 0.65, testing::kRoundoff);
 }
 
 }  // namespace

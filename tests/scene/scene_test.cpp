@@ -14,6 +14,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/input.hpp"
 #include "support/data.hpp"
+#include "support/tolerance.hpp"
 
 namespace reachcast {
 namespace {
@@ -147,11 +148,11 @@ TEST(SceneJson, AllShapesLoadWithTheirDimensions) {
   fs::remove(path);
   ASSERT_EQ(scene.obstacles().size(), 4u);
   EXPECT_EQ(scene.obstacles()[0].shape, ShapeType::box);
-  EXPECT_NEAR(scene.obstacles()[0].signed_distance(Vector3(1, 2, 3)), -0.1, 1e-15);
+  EXPECT_NEAR(scene.obstacles()[0].signed_distance(Vector3(1, 2, 3)), -0.1, testing::kUlps);
   EXPECT_EQ(scene.obstacles()[1].shape, ShapeType::cylinder);
-  EXPECT_NEAR(scene.obstacles()[1].signed_distance(Vector3(0, 0, 0.45)), 0.2, 1e-15);
-  EXPECT_NEAR(scene.obstacles()[2].signed_distance(Vector3(0, 0, 2)), 0.7, 1e-15);
-  EXPECT_NEAR(scene.obstacles()[3].signed_distance(Vector3(0, 1, 1)), 0.95, 1e-15);
+  EXPECT_NEAR(scene.obstacles()[1].signed_distance(Vector3(0, 0, 0.45)), 0.2, testing::kUlps);
+  EXPECT_NEAR(scene.obstacles()[2].signed_distance(Vector3(0, 0, 2)), 0.7, testing::kUlps);
+  EXPECT_NEAR(scene.obstacles()[3].signed_distance(Vector3(0, 1, 1)), 0.95, testing::kUlps);
 }
 
 // The centre of a box lies inside by its smallest half extent; a point just above the top of a
@@ -164,15 +165,17 @@ TEST(Scene, RealSceneHasTheTableAndSixBoxes) {
     const Obstacle& o = scene.obstacles()[i];
     EXPECT_EQ(o.shape, ShapeType::box) << o.name;
     names.insert(o.name);
-    EXPECT_NEAR(o.signed_distance(o.position), -0.5 * o.size.minCoeff(), 1e-12) << o.name;
-    EXPECT_NEAR((o.rotation.transpose() * o.rotation - Matrix3::Identity()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(o.signed_distance(o.position), -0.5 * o.size.minCoeff(), testing::kRoundoff)
+        << o.name;
+    EXPECT_NEAR((o.rotation.transpose() * o.rotation - Matrix3::Identity()).norm(), 0.0,
+                testing::kRoundoff);
   }
   EXPECT_EQ(names.size(), 7u);
   for (int i = 1; i < 7; ++i) {
     const Obstacle& o = scene.obstacles()[i];
     const Vector3 above = o.position + o.rotation * Vector3(0, 0, 0.5 * o.size.z() + 0.01);
     int nearest = -2;
-    EXPECT_NEAR(scene.signed_distance(above, -1, &nearest), 0.01, 1e-12) << o.name;
+    EXPECT_NEAR(scene.signed_distance(above, -1, &nearest), 0.01, testing::kRoundoff) << o.name;
     EXPECT_EQ(nearest, i) << o.name;
     EXPECT_EQ(scene.nearest_obstacle(above), i) << o.name;
     // Skipping the holding box: the next obstacle is farther.
@@ -215,20 +218,21 @@ TEST(PartnerBody, CapsulesSitOnTheJointCentres) {
 
   const Capsule& pelvis = part(PartnerPart::pelvis);
   expect_at(0.5 * (pelvis.a + pelvis.b), fk.point(Point::pelvis), "pelvis centre");
-  EXPECT_NEAR((pelvis.b - pelvis.a).head<2>().norm(), 0.0, 1e-12) << "pelvis is vertical";
+  EXPECT_NEAR((pelvis.b - pelvis.a).head<2>().norm(), 0.0, testing::kRoundoff)
+      << "pelvis is vertical";
   EXPECT_NEAR((pelvis.b - pelvis.a).norm(), std::max(0.0, b.pelvis_length - 2 * b.pelvis_radius),
               1e-12);
   EXPECT_EQ(pelvis.radius, b.pelvis_radius);
 
   const Capsule& torso = part(PartnerPart::torso);
   expect_at(torso.a, fk.point(Point::torso), "torso start");
-  EXPECT_NEAR((torso.b - torso.a).norm(), b.torso_length, 1e-12);
+  EXPECT_NEAR((torso.b - torso.a).norm(), b.torso_length, testing::kRoundoff);
   EXPECT_GT((torso.b - torso.a).z(), 0.8 * b.torso_length) << "torso points up";
   EXPECT_EQ(torso.radius, b.torso_radius);
 
   const Capsule& head = part(PartnerPart::head);
   EXPECT_EQ(head.a, head.b);
-  EXPECT_NEAR((head.a - fk.point(Point::torso)).norm(), b.head_offset.norm(), 1e-12);
+  EXPECT_NEAR((head.a - fk.point(Point::torso)).norm(), b.head_offset.norm(), testing::kRoundoff);
   EXPECT_EQ(head.radius, b.head_radius);
 
   expect_at(part(PartnerPart::upper_arm).a, fk.point(Point::shoulder), "upper arm start");

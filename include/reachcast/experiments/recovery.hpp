@@ -65,10 +65,8 @@ namespace reachcast {
 /// roughest IOC sample in that feature, while obstacle/penetration keeps its raw weight 1000
 /// (1 cm of penetration over 10 waypoints costs 100). Weights of order 1 leave the plan to the
 /// obstacle term and STOMP's noise, and weights of order 100 are comparable to the obstacle term
-/// and to what learning gives on real data (IocOptions::upper_bound 300). Measured on the first 5
-/// T-RO reaches (40 samples, 60 STOMP iterations), cosine of the learned weights (uniform
-/// vector's in brackets): all weights × 1/100 0.01 (0.34), × 1/10 0.14 (0.29), × 1 0.55 (0.36),
-/// × 3 0.47 (0.35, not converged), × 10 0.02 (0.25).
+/// and to what learning gives on real data (IocOptions::upper_bound 300); docs/decisions.md has the
+/// measured recovery for other scales.
 std::map<std::string, double> default_recovery_weights();
 
 /// Options of the recovery study.

@@ -7,10 +7,8 @@
 /// every Δt, so the learner also sees sub-motions that start at k·Δt and end with the motion.
 /// The whole motion is the first demonstration; sub-motion k ≥ 1 starts at k·cut_step and is kept
 /// while at least min_remaining seconds remain (remaining ≥ min_remaining − 1e-9, the boundary
-/// counts). The original kept a cut while ≥ 80 frames (of 10 ms) remained, cut every 10 frames.
-/// On the 73 T-RO training motions this rule gives 390 demonstrations (73 without cutting), the
-/// original's frame rule 401; the paper's 461 is what "more than 70 frames remain" gives (460
-/// with min_remaining = 0.7 s), so the paper's count probably used a 0.7 s minimum.
+/// counts): seconds rather than the 2016 code's frames, so that any frame rate cuts alike
+/// (docs/decisions.md compares the counts).
 
 #include <string>
 #include <vector>

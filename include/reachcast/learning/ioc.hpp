@@ -45,8 +45,8 @@ struct IocOptions {
   bool nonnegative = true;    ///< w ≥ 0 (a cost cannot reward a feature)
   /// Upper bound of each weight: always with nonnegative, with free signs only when θ = 0.
   double upper_bound = 300.0;
-  /// Start value of every learned weight (clamped into the bounds). The original started at the
-  /// upper bound 300, where the normalised loss is saturated; 1 starts in the informative region.
+  /// Start value of every learned weight (clamped into the bounds): 1 starts where the normalised
+  /// loss is informative, not saturated as at the upper bound (docs/decisions.md).
   double initial_weight = 1.0;
   int max_iterations = 500;
   double tolerance = 1e-8;  ///< relative, see the header comment

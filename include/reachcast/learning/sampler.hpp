@@ -23,23 +23,9 @@
 /// A failed projection (limits infeasible, goal not reached within goal_set.tolerance) also
 /// rejects the attempt. A sample slot whose max_attempts attempts are all rejected stays empty.
 ///
-/// Spread of the samples with the defaults (σ = 1e−4, jerk, free_offset = N, arm DoFs), measured
-/// on the 73 T-RO training motions of human_one × 300 samples, scene and partner of the training
-/// data, limits derived from the same recordings; RMS deviation of the accepted samples from their
-/// demonstration at the last waypoint (SamplerResult::spread):
-///  - before the goal-set projection the end moves: final palm position 0.29 m (per axis x 0.19,
-///    y 0.16, z 0.14 m); final configuration 0.23 rad over the 12 moving DoFs (TorsoZ 0.09,
-///    rWristY 0.10, rElbowX 0.11, TorsoX 0.13 … rShoulderY1 0.31, rElbowY 0.32,
-///    rShoulderY2 0.47 rad), i.e. ≈ 0.14 × range per DoF as the reference (§4.1) predicts;
-///  - after it the palm is on the goal (RMS 0.3 mm, tolerance 1 mm) and the final posture keeps
-///    most of its spread: 0.21 rad over the moving DoFs (rShoulderX 0.13, rShoulderY1 0.23,
-///    rShoulderY2 0.44, rElbowY 0.32 rad): samples end in genuinely different postures at the
-///    same goal;
-///  - this noise is large: 16 % of the attempts are accepted, 84 % collide (the arm swings
-///    through the table or the partner), no projection fails, and 9.5 % of the sample slots stay
-///    empty after 20 attempts (19 819 of 21 900 filled).
+/// docs/decisions.md gives the measured spread of the samples with the defaults.
 ///
-/// Deviations from the original (reference §4.2): the goal set is reached by the paper's
+/// Deviations from the 2016 code (reference §4.2): the goal set is reached by the paper's
 /// projection (Algorithm 1), not by IK plus a linear ramp; colliding samples are discarded, not
 /// kept after 20 failures, and the collision test is not relaxed to ignore the partner after 10.
 
@@ -68,10 +54,8 @@ struct SamplerOptions {
   int samples = 300;    ///< samples per demonstration (the T-RO training: 300)
   double sigma = 1e-4;  ///< noise scale, × range_j / 3 per DoF (the original's ioc_sample_std_dev)
   /// Project onto the joint limits in the sampling metric Σ⁻¹ (the default) rather than the
-  /// original's control-cost block. The original's nearest point overshoots: it moves the interior
-  /// by 2.1 rad to pull an end 0.2 rad past a bound back (StompOptions::limits_in_sampling_metric).
-  /// On the T-RO splits the default rejects 35 % fewer samples and its weights predict better in
-  /// all three protocols (docs/results.md).
+  /// fixed-end control-cost block, whose nearest point bulges the interior to pull an end back
+  /// (StompOptions::limits_in_sampling_metric; docs/decisions.md).
   bool limits_in_sampling_metric = true;
   SmoothnessOrder order = SmoothnessOrder::jerk;  ///< metric of the noise and of the projections
   /// Extra free variables after the last waypoint; −1 = N (the original's IOC sampler).

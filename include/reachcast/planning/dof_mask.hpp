@@ -32,9 +32,8 @@ inline DofMask arm_dofs() {
   return mask;
 }
 
-/// arm_dofs() plus the three pelvis translations: with the pelvis held, 5 of the 73 training goals
-/// of human_one cannot be reached within the training limits (people step or lean in); with the
-/// pelvis translations free all 73 are.
+/// arm_dofs() plus the three pelvis translations: with the pelvis held, some recorded goals cannot
+/// be reached within the training limits (people step or lean in).
 inline DofMask arm_and_pelvis_translation_dofs() {
   DofMask mask = arm_dofs();
   mask[dof::kPelvisTransX] = mask[dof::kPelvisTransY] = mask[dof::kPelvisTransZ] = true;

@@ -63,8 +63,8 @@ inline constexpr double kPelvisTravelSlack = 0.25;
 
 /// Throws InputError unless the goal is within held_pelvis_reach + slack of the torso centre at
 /// the start configuration: a goal farther away is invalid by itself (e.g. a wrong frame or unit).
-/// (The arm alone is not the right bound: 65 of the 73 recorded goals lie beyond arm_reach from
-/// the start shoulder, because people lean in.)
+/// (The arm alone is not the right bound: most recorded goals lie beyond arm_reach from the start
+/// shoulder, because people lean in.)
 void check_goal_reachable(const HumanModel& model,
                           const Configuration& start,
                           const Vector3& goal,
