@@ -5,6 +5,7 @@ option(REACHCAST_BUILD_TESTS "Build the test suite" ON)
 option(REACHCAST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(REACHCAST_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(REACHCAST_BUILD_VIEWER "Bundle the browser viewer (needs node and viewer/node_modules)" ON)
+option(REACHCAST_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, numpy)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -112,6 +113,13 @@ target_compile_definitions(reachcast PRIVATE
   REACHCAST_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models")
 find_package(Threads REQUIRED)
 target_link_libraries(reachcast PUBLIC Threads::Threads)
+if(REACHCAST_BUILD_PYTHON)
+  # The Python module links the static library into a shared object. No interposition of the
+  # library's own functions is expected, so calls between them stay inlinable.
+  set_target_properties(reachcast PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(reachcast PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
+endif()
 
 # The browser viewer: three.js and viewer/src bundled by esbuild into a generated source, so the
 # library carries the page. Without the npm packages the rest builds and `reachcast view` refuses.
@@ -158,6 +166,9 @@ target_compile_definitions(reachcast_cli PRIVATE
 if(REACHCAST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(REACHCAST_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(REACHCAST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev liburdfdom-dev liblbfgs-dev liblbfgspp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
-  python3-numpy python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   chromium
 )
 missing=()

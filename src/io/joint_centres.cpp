@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/io/csv.hpp"
 #include "reachcast/model/kinematics.hpp"
@@ -123,6 +124,18 @@ JointCentreRecording read_joint_centre_csv(const std::string& path, double rate)
   r.time.resize(size_t(table.num_rows()));
   for (Index f = 0; f < table.num_rows(); ++f) r.time[size_t(f)] = double(f) / rate;
   return r;
+}
+
+void write_joint_centre_csv(const std::string& path, const JointCentreRecording& recording) {
+  check_argument(recording.points.rows() == 12, "write_joint_centre_csv: ", recording.points.rows(),
+                 " rows, expected 12");
+  std::string out;
+  for (Index f = 0; f < recording.num_frames(); ++f) {
+    check_input(recording.points.col(f).allFinite(), path, ": cannot write frame ", f,
+                " (expected finite values)");
+    append_csv_row(recording.points.col(f), &out);
+  }
+  write_file_atomically(path, out);
 }
 
 Recording fit_configurations(const JointCentreRecording& recording,

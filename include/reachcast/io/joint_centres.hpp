@@ -35,6 +35,11 @@ struct JointCentreRecording {
 /// a rate <= 0.
 JointCentreRecording read_joint_centre_csv(const std::string& path, double rate = 100);
 
+/// Writes the 12-column joint-centre CSV (no header, one row per frame, numbers that read back
+/// exactly), atomically. The frame rate is not written.
+/// @throws InputError if a value is not finite or the file cannot be written.
+void write_joint_centre_csv(const std::string& path, const JointCentreRecording& recording);
+
 /// How joint centres are turned into configurations.
 struct FitOptions {
   /// TorsoX, TorsoZ, TorsoY held during the fit (no torso points are recorded).

@@ -1,0 +1,33 @@
+// features: the named, unweighted feature values of recorded reaches.
+#include "bindings.hpp"
+#include "reachcast/features/feature_set.hpp"
+#include "reachcast/pipeline.hpp"
+
+namespace reachcast::python {
+
+void bind_features(py::module_& m) {
+  m.def("feature_names", &all_feature_names, "Names of all features, in their stable order.");
+  m.def(
+      "features",
+      [](const py::object& recording, const py::object& partner, const py::object& scene,
+         int waypoints, const HumanModel* model) {
+        check_input(waypoints >= 2, "waypoints ", waypoints, ": expected at least 2");
+        const Recording active = recording_from(recording);
+        Recording other;
+        if (!partner.is_none()) other = recording_from(partner);
+        const Scene s = scene_from(scene);
+        const FeatureSet set;
+        const Vector phi = recorded_features(model_or_default(model), set, active,
+                                             partner.is_none() ? nullptr : &other, &s, waypoints);
+        py::dict out;
+        for (int k = 0; k < set.size(); ++k) out[py::str(set.names()[size_t(k)])] = phi[k];
+        return out;
+      },
+      py::arg("recording"), py::arg("partner") = py::none(), py::arg("scene") = py::none(),
+      py::arg("waypoints") = 100, py::arg("model") = nullptr,
+      "Feature name -> value of a recorded reach (as `reachcast features`): the recording "
+      "resampled to `waypoints`, the partner at its first frame. Recordings and the scene are "
+      "objects or paths.");
+}
+
+}  // namespace reachcast::python
