@@ -105,12 +105,19 @@ target_compile_options(reachcast PRIVATE ${REACHCAST_WARNINGS})
 target_include_directories(reachcast PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# nlohmann_json is header-only and used by sources only: it stays out of the installed interface.
+# urdfdom and liblbfgs are linked by consumers of the static library (reachcastConfig finds them).
 target_link_libraries(reachcast
   PUBLIC Eigen3::Eigen
-  PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json PkgConfig::LBFGS)
+  PRIVATE urdfdom::urdfdom_model $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> PkgConfig::LBFGS)
+# Installed files are also looked for beside the running program (<bin>/../share/reachcast), so an
+# install moved elsewhere or made with `cmake --install --prefix` finds them.
+file(RELATIVE_PATH REACHCAST_SHARE_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+  ${CMAKE_INSTALL_FULL_DATADIR}/reachcast)
 target_compile_definitions(reachcast PRIVATE
   REACHCAST_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
-  REACHCAST_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models")
+  REACHCAST_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models"
+  REACHCAST_SHARE_FROM_BIN="${REACHCAST_SHARE_FROM_BIN}")
 find_package(Threads REQUIRED)
 target_link_libraries(reachcast PUBLIC Threads::Threads)
 if(REACHCAST_BUILD_PYTHON)
@@ -165,10 +172,12 @@ target_compile_definitions(reachcast_cli PRIVATE
 
 if(REACHCAST_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
 endif()
 if(REACHCAST_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(REACHCAST_BUILD_TESTS)
+  add_subdirectory(tests)
 endif()
 if(REACHCAST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
@@ -180,7 +189,9 @@ install(TARGETS reachcast EXPORT reachcastTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS reachcast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/reachcast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES models/human23.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/reachcast/models)
+install(FILES models/human23.urdf models/tro2016_limits.json
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/reachcast/models)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/reachcast/data)
 install(EXPORT reachcastTargets NAMESPACE reachcast::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reachcast)
 configure_package_config_file(cmake/reachcastConfig.cmake.in

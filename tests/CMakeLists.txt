@@ -73,3 +73,12 @@ add_test(NAME Viewer.BrowserPage
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.sh $<TARGET_FILE:reachcast_cli>
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer-screenshot.png)
 set_tests_properties(Viewer.BrowserPage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# An install into a temporary prefix used as a user would: a find_package(reachcast) consumer, the
+# installed CLI with its data, the installed Python module.
+if(REACHCAST_PYTHON_MODULE)
+  set(packaging_python ${Python3_EXECUTABLE} ${REACHCAST_PYTHON_INSTALL_DIR})
+endif()
+add_test(NAME Packaging.InstalledPrefix
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/packaging_test.sh ${PROJECT_BINARY_DIR}
+    ${PROJECT_SOURCE_DIR} ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} ${packaging_python})
+set_tests_properties(Packaging.InstalledPrefix PROPERTIES TIMEOUT 300)

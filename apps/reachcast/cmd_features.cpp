@@ -50,13 +50,18 @@ void add_demo(CLI::App& app) {
       "demo",
       "The main job on the recordings embedded in the repository: learn, predict, evaluate");
   struct Args {
-    std::string data = embedded_data_dir() + "/tro2016";
+    std::string data;  ///< empty: the embedded recordings
     std::string output = "reachcast-demo";
     DemoOptions options;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--data", args->data, "Folder with human_one/, human_two/ and scene.json")
-      ->capture_default_str();
+  std::string places;
+  for (const auto& dir : embedded_data_dirs())
+    places.append(places.empty() ? "" : ", ").append(dir);
+  cmd->add_option("--data", args->data,
+                  "Folder with human_one/, human_two/ and scene.json (default: the embedded "
+                  "recordings, tro2016/ in the first of: " +
+                      places + ")");
   cmd->add_option("-o,--output", args->output, "Output folder (overwritten)")
       ->capture_default_str();
   cmd->add_option("--threads", args->options.threads, "Worker threads (0 = all cores)")
@@ -65,6 +70,7 @@ void add_demo(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "Seed")->capture_default_str();
   cmd->callback([args] {
+    if (args->data.empty()) args->data = embedded_data_dir() + "/tro2016";
     const HumanModel model = HumanModel::load_default();
     args->options.progress = [](const std::string& line) { std::cerr << line << std::endl; };
     const ExperimentResult result =

@@ -1,4 +1,5 @@
 // inspect, joints, limits: commands over single recordings and folders of them.
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -120,10 +121,23 @@ void add_limits(CLI::App& app) {
   });
 }
 
+std::vector<std::string> embedded_data_dirs() {
+  if (const char* env = std::getenv("REACHCAST_EMBEDDED_DATA")) return {env};
+  std::vector<std::string> dirs = {(std::filesystem::path(REACHCAST_SOURCE_DIR) / "data").string()};
+  if (const std::string share = installed_share_dir(); !share.empty())
+    dirs.push_back(share + "/data");
+  return dirs;
+}
+
 std::string embedded_data_dir() {
-  namespace fs = std::filesystem;
-  if (const char* env = std::getenv("REACHCAST_EMBEDDED_DATA")) return env;
-  return (fs::path(REACHCAST_SOURCE_DIR) / "data").string();
+  const std::vector<std::string> dirs = embedded_data_dirs();
+  std::string looked;
+  for (const auto& dir : dirs) {
+    if (std::filesystem::is_directory(std::filesystem::path(dir) / "tro2016")) return dir;
+    looked.append(looked.empty() ? "" : ", ").append(dir);
+  }
+  throw InputError("demo: no embedded recordings (tro2016/) in " + looked +
+                   "; give --data DIR or set REACHCAST_EMBEDDED_DATA");
 }
 
 }  // namespace reachcast::cli

@@ -42,7 +42,13 @@ inline const CLI::Validator kPositive(
     },
     "POSITIVE");
 
-/// The embedded data folder (data/ in the source tree), for defaults.
+/// Where the embedded recordings (data/tro2016) are looked for, in order: $REACHCAST_EMBEDDED_DATA
+/// alone if it is set, else the source tree's data/ and the installed share/reachcast/data beside
+/// the program.
+std::vector<std::string> embedded_data_dirs();
+
+/// The first of embedded_data_dirs() holding tro2016/.
+/// @throws InputError naming every place looked at if none does.
 std::string embedded_data_dir();
 
 }  // namespace reachcast::cli

@@ -192,13 +192,25 @@ HumanModel HumanModel::load(const std::string& urdf_path) {
   return model;
 }
 
+std::string installed_share_dir() {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path program = fs::read_symlink("/proc/self/exe", error);
+  if (error) return {};
+  return (program.parent_path() / REACHCAST_SHARE_FROM_BIN).lexically_normal().string();
+}
+
 std::string HumanModel::default_urdf_path() {
   namespace fs = std::filesystem;
   if (const char* dir = std::getenv("REACHCAST_MODEL_DIR")) {
     return (fs::path(dir) / "human23.urdf").string();
   }
-  for (const char* dir : {REACHCAST_SOURCE_MODEL_DIR, REACHCAST_INSTALL_MODEL_DIR}) {
-    fs::path p = fs::path(dir) / "human23.urdf";
+  std::vector<fs::path> dirs = {REACHCAST_SOURCE_MODEL_DIR, REACHCAST_INSTALL_MODEL_DIR};
+  if (const std::string share = installed_share_dir(); !share.empty()) {
+    dirs.push_back(fs::path(share) / "models");
+  }
+  for (const fs::path& dir : dirs) {
+    const fs::path p = dir / "human23.urdf";
     if (fs::exists(p)) return p.string();
   }
   return (fs::path(REACHCAST_SOURCE_MODEL_DIR) / "human23.urdf").string();

@@ -28,6 +28,11 @@ const std::array<std::string_view, kNumDof>& dof_names();
 /// Column (0-based, column 0 being the time step) of each DoF in the 50-column recording format.
 const std::array<int, kNumDof>& dof_csv_columns();
 
+/// share/reachcast of the prefix the running program is installed in (<its folder>/../share/
+/// reachcast, where `cmake --install` puts the model and the embedded data), or empty if the
+/// program's path is unknown. Found from the program, so an install moved elsewhere still works.
+std::string installed_share_dir();
+
 /// Joint centres computed by forward kinematics.
 enum class Point : int { pelvis = 0, torso, shoulder, elbow, wrist, palm };
 inline constexpr int kNumPoints = 6;
@@ -63,7 +68,9 @@ class HumanModel {
   /// Loads a URDF with the 23 planned joints named as in the recordings (see models/human23.urdf).
   /// @throws InputError naming the file and the missing or malformed element.
   static HumanModel load(const std::string& urdf_path);
-  /// Loads the URDF shipped with reachcast (installed or in the source tree).
+  /// Loads the URDF shipped with reachcast: $REACHCAST_MODEL_DIR if set, else the source tree's,
+  /// the configured install prefix's, or the one beside the running program
+  /// (installed_share_dir()), the first that exists.
   static HumanModel load_default();
   /// Path of the shipped URDF.
   static std::string default_urdf_path();
