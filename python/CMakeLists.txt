@@ -58,11 +58,16 @@ install(FILES reachcast/__init__.py DESTINATION ${REACHCAST_PYTHON_INSTALL_DIR}/
 message(STATUS "reachcast: Python module for ${Python3_EXECUTABLE} ${Python3_VERSION} "
   "(build: ${CMAKE_CURRENT_BINARY_DIR}, install: <prefix>/${REACHCAST_PYTHON_INSTALL_DIR})")
 
+set(REACHCAST_PYTHON_MODULE ON PARENT_SCOPE)
+
 if(REACHCAST_BUILD_TESTS)
-  # python/tests and the examples (run as scripts by test_examples.py), with pytest.
-  add_test(NAME Python.Pytest
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Python.Pytest PROPERTIES TIMEOUT 900 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};REACHCAST_CLI=$<TARGET_FILE:reachcast_cli>;REACHCAST_SOURCE_DIR=${PROJECT_SOURCE_DIR};REACHCAST_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+  # python/tests with pytest, one test per file; test_examples runs examples/python as scripts.
+  foreach(file IN ITEMS model io features learning prediction evaluation experiments examples)
+    add_test(NAME Python.${file}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+        ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${file}.py
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Python.${file} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};REACHCAST_CLI=$<TARGET_FILE:reachcast_cli>;REACHCAST_SOURCE_DIR=${PROJECT_SOURCE_DIR};REACHCAST_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+  endforeach()
 endif()
