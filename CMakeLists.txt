@@ -26,8 +26,10 @@ pkg_check_modules(LBFGS REQUIRED IMPORTED_TARGET liblbfgs)
 
 set(REACHCAST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
-  list(APPEND REACHCAST_WARNINGS -Wno-restrict)
+  # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329),
+  # and -Wmaybe-uninitialized ones at -O3 in the inlined destructor of a std::map member built
+  # from an initializer list (IocOptions::fixed_weights): shown, not fatal.
+  list(APPEND REACHCAST_WARNINGS -Wno-restrict -Wno-error=maybe-uninitialized)
 endif()
 if(REACHCAST_WARNINGS_AS_ERRORS)
   list(APPEND REACHCAST_WARNINGS -Werror)
