@@ -6,6 +6,7 @@ option(REACHCAST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(REACHCAST_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(REACHCAST_BUILD_VIEWER "Bundle the browser viewer (needs node and viewer/node_modules)" ON)
 option(REACHCAST_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, numpy)" ON)
+option(REACHCAST_BUILD_FUZZERS "Build the libFuzzer harnesses of the readers (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,10 +27,10 @@ pkg_check_modules(LBFGS REQUIRED IMPORTED_TARGET liblbfgs)
 
 set(REACHCAST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329),
-  # and -Wmaybe-uninitialized ones at -O3 in the inlined destructor of a std::map member built
-  # from an initializer list (IocOptions::fixed_weights): shown, not fatal.
-  list(APPEND REACHCAST_WARNINGS -Wno-restrict -Wno-error=maybe-uninitialized)
+  # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
+  list(APPEND REACHCAST_WARNINGS -Wno-restrict)
+  # ... and -Wmaybe-uninitialized ones when a struct holding a std::map is copied at -O3.
+  list(APPEND REACHCAST_WARNINGS -Wno-maybe-uninitialized)
 endif()
 if(REACHCAST_WARNINGS_AS_ERRORS)
   list(APPEND REACHCAST_WARNINGS -Werror)
@@ -41,8 +42,10 @@ add_library(reachcast
   src/core/parallel.cpp
   src/core/atomic_file.cpp
   src/core/options.cpp
+  src/core/input.cpp
   src/core/random.cpp
   src/core/trajectory.cpp
+  src/core/motion.cpp
   # model
   src/model/human_model.cpp
   src/model/kinematics.cpp
@@ -54,8 +57,16 @@ add_library(reachcast
   # scene
   src/scene/geometry.cpp
   src/scene/scene.cpp
+  src/scene/partner.cpp
+  src/scene/clearance.cpp
   # features
+  src/features/term.cpp
   src/features/feature_set.cpp
+  src/features/registry.cpp
+  src/features/smoothness.cpp
+  src/features/distance.cpp
+  src/features/posture.cpp
+  src/features/obstacle.cpp
   src/features/normalization.cpp
   src/features/weights.cpp
   # planning
@@ -95,6 +106,7 @@ add_library(reachcast
   src/prediction/registry.cpp
   # experiments
   src/experiments/experiment.cpp
+  src/experiments/runner.cpp
   src/experiments/recovery.cpp
   src/experiments/report.cpp
   src/experiments/selection.cpp
@@ -183,6 +195,9 @@ if(REACHCAST_BUILD_TESTS)
 endif()
 if(REACHCAST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(REACHCAST_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Install and export: find_package(reachcast) then link reachcast::reachcast.

@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
-# Installs the Debian packages reachcast needs to build, test and benchmark (run as root), and the
-# npm packages of the browser viewer (viewer/node_modules). Does nothing when everything is there.
+# Installs the Debian packages reachcast needs to build, test, fuzz (clang and its libFuzzer and
+# sanitizer runtimes) and benchmark (run as root), and the npm packages of the browser viewer
+# (viewer/node_modules). Does nothing when everything is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev liburdfdom-dev liblbfgs-dev liblbfgspp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
-  chromium
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  chromium parallel
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

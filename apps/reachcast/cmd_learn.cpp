@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "option_args.hpp"
+#include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/pipeline.hpp"
 
@@ -27,6 +28,7 @@ void add_learn(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "Output weights JSON")->required();
   auto options = add_options<LearnOptions>(cmd);
   cmd->callback([args, options] {
+    check_output_file(args->output);  // before the learning, not after
     LearnOptions o = options->build();
     o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
     const HumanModel model = HumanModel::load_default();

@@ -45,7 +45,7 @@ void add_options_command(CLI::App& app) {
     } else if (args->command == "learn") {
       print_options<LearnOptions>(profile, args->json);
     } else {
-      check_option(args->command == "experiment", "options: '", bounded_text(args->command),
+      check_option(args->command == "experiment", "options: '", excerpt(args->command),
                    "' is not a command with options, expected predict, learn or experiment");
       print_options<ExperimentOptions>(profile, args->json);
     }

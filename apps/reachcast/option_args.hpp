@@ -33,14 +33,14 @@ class OptionArgs {
       for (const auto& line : lines) {
         if (line.key == f.key) value = line.value;
       }
-      const std::string key = f.key;
+      const std::string key = f.key, flag = f.flag.name;
       const std::string help = f.help + " [" + key + (value.empty() ? "" : " = " + value) + "]";
       switch (f.flag.style) {
         case OptionFlag::Style::value:
           cmd->add_option_function<std::string>(
                  f.flag.name,
-                 [this, key](const std::string& v) {
-                   given_.push_back({key, v});
+                 [this, key, flag](const std::string& v) {
+                   given_.push_back({key, flag, v});
                  },
                  help)
               ->take_last();
@@ -50,8 +50,8 @@ class OptionArgs {
           const std::string text = f.flag.style == OptionFlag::Style::sets_true ? "true" : "false";
           cmd->add_flag_function(
               f.flag.name,
-              [this, key, text](std::int64_t) {
-                given_.push_back({key, text});
+              [this, key, flag, text](std::int64_t) {
+                given_.push_back({key, flag, text});
               },
               help);
           break;
@@ -60,19 +60,48 @@ class OptionArgs {
     }
   }
 
-  /// @throws OptionError for an unknown profile, key or a bad value.
+  /// @throws OptionError for an unknown profile, key or a bad value, naming the flag given.
   S build() const {
     S options = options_for<S>(parse_enum<Profile>(profile_, "--profile"));
-    for (const auto& [key, text] : given_) S::fields().set(&options, key, text);
+    for (const Given& g : given_) {
+      try {
+        S::fields().set(&options, g.key, g.text);
+      } catch (const OptionError& e) {
+        throw OptionError(g.flag + ": " + e.what());
+      }
+    }
     for (const auto& assignment : sets_) set_option(&options, assignment);
-    options.validate();
+    try {
+      options.validate();
+    } catch (const OptionError& e) {
+      throw OptionError(flag_of(e.what()) + e.what());
+    }
     return options;
   }
 
  private:
+  struct Given {
+    std::string key, flag, text;
+  };
+
+  /// "--flag: " when a validation message names the field of a flag given ("sampler.sigma = -1",
+  /// "SamplerOptions::samples = 0" or "runs: 0"), so that the user sees what they typed; else "".
+  std::string flag_of(const std::string& message) const {
+    for (const Given& g : given_) {
+      const std::string field = g.key.substr(g.key.rfind('.') + 1);
+      for (const char* after : {" = ", ": "}) {
+        const std::size_t at = message.find(field + after);
+        const bool starts = at != std::string::npos &&
+                            (at == 0 || message[at - 1] == '.' || message[at - 1] == ':');
+        if (starts) return g.flag + ": ";
+      }
+    }
+    return "";
+  }
+
   std::string profile_ = "default";
   std::vector<std::string> sets_;
-  std::vector<std::pair<std::string, std::string>> given_;
+  std::vector<Given> given_;
 };
 
 /// Makes OptionArgs<S> for `cmd`, kept alive by the returned pointer (capture it in the callback).

@@ -66,7 +66,7 @@ std::string option_text(const py::handle& value) {
     return out;
   }
   check_option(py::isinstance<py::sequence>(value), "option value ",
-               bounded_text(py::repr(value).cast<std::string>()),
+               excerpt(py::repr(value).cast<std::string>()),
                ": expected a bool, number, str, list or dict");
   for (const auto& item : value.cast<py::sequence>()) {
     out.append(out.empty() ? "" : ",").append(option_text(item));
@@ -81,7 +81,7 @@ void bind_core(py::module_& m) {
         const Profile p = parse_enum<Profile>(profile, "profile");
         if (command == "predict") return option_list(options_for<PredictOptions>(p));
         if (command == "learn") return option_list(options_for<LearnOptions>(p));
-        check_option(command == "experiment", "options: '", bounded_text(command),
+        check_option(command == "experiment", "options: '", excerpt(command),
                      "' is not a command with options, expected predict, learn or experiment");
         return option_list(options_for<ExperimentOptions>(p));
       },

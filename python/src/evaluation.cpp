@@ -10,7 +10,7 @@ namespace {
 
 MotionMetric metric_from(const std::string& name) {
   if (name == "joint_centres") return MotionMetric::joint_centres;
-  check_input(name == "task_space", "metric '", bounded_text(name),
+  check_input(name == "task_space", "metric '", excerpt(name),
               "': expected joint_centres or task_space");
   return MotionMetric::task_space;
 }

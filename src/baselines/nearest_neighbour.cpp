@@ -13,6 +13,9 @@
 namespace reachcast {
 namespace {
 
+// The partner's wrist in PartnerState::points (distance_points() order).
+constexpr int kPartnerWrist = 1;
+
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 Vector3 palm_of(const HumanModel& model, const Configuration& q) {
@@ -33,13 +36,13 @@ std::vector<TrainingMotion> training_motions(const std::vector<LoadedPair>& pair
 }
 
 void NearestNeighbourOptions::validate() const {
-  check_argument(std::isfinite(partner_weight) && partner_weight >= 0,
-                 "NearestNeighbourOptions::partner_weight = ", partner_weight,
-                 ". Violated constraint: partner_weight >= 0");
-  check_argument(std::isfinite(goal_tolerance) && goal_tolerance >= goal_set.tolerance,
-                 "NearestNeighbourOptions::goal_tolerance = ", goal_tolerance,
-                 ". Violated constraint: goal_tolerance >= goal_set.tolerance (",
-                 goal_set.tolerance, ")");
+  check_option(std::isfinite(partner_weight) && partner_weight >= 0,
+               "NearestNeighbourOptions::partner_weight = ", partner_weight,
+               ". Violated constraint: partner_weight >= 0");
+  check_option(std::isfinite(goal_tolerance) && goal_tolerance >= goal_set.tolerance,
+               "NearestNeighbourOptions::goal_tolerance = ", goal_tolerance,
+               ". Violated constraint: goal_tolerance >= goal_set.tolerance (", goal_set.tolerance,
+               ")");
   goal_set.validate();
 }
 
@@ -64,9 +67,10 @@ NearestNeighbourPredictor::NearestNeighbourPredictor(const HumanModel& model,
                   "nearest neighbour: partner of training motion '", m.name, "' has ",
                   m.partner.num_frames(), " frame(s), expected ", m.active.num_frames(),
                   " finite frames like its active recording");
-      partner_palm_.push_back(palm_of(model_, m.partner.positions.col(0)));
+      partner_wrist_.push_back(
+          human_partner_state(model_, m.partner.positions.col(0)).points[kPartnerWrist]);
     } else {
-      partner_palm_.push_back(Vector3::Zero());
+      partner_wrist_.push_back(Vector3::Zero());
     }
   }
 }
@@ -76,7 +80,8 @@ NeighbourMatch NearestNeighbourPredictor::nearest(const PredictionRequest& reque
   validate_request(model_, request);
   const Vector3 start = palm_of(model_, request.start);
   const bool use_partner = options_.partner_weight > 0 && request.partner != nullptr;
-  const Vector3 partner = use_partner ? palm_of(model_, request.partner_start()) : Vector3::Zero();
+  const Vector3 partner =
+      use_partner ? request.partner->state_at(0.0).points[kPartnerWrist] : Vector3::Zero();
   NeighbourMatch best;
   best.score = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < motions_.size(); ++k) {
@@ -87,7 +92,7 @@ NeighbourMatch NearestNeighbourPredictor::nearest(const PredictionRequest& reque
     m.start_distance = (start_palm_[k] - start).norm();
     m.goal_distance = (end_palm_[k] - request.goal).norm();
     if (use_partner && motions_[k].has_partner) {
-      m.partner_distance = (partner_palm_[k] - partner).norm();
+      m.partner_distance = (partner_wrist_[k] - partner).norm();
     }
     m.score = m.start_distance + m.goal_distance + options_.partner_weight * m.partner_distance;
     if (m.score < best.score) best = m;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/parallel.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/evaluation/dtw.hpp"
 #include "reachcast/evaluation/motion_samples.hpp"
@@ -97,14 +98,14 @@ std::map<std::string, double> default_recovery_weights() {
 }
 
 void RecoveryOptions::validate() const {
-  check_argument(motions >= 1, "RecoveryOptions::motions = ", motions, ": must be ≥ 1");
-  check_argument(samples >= 1, "RecoveryOptions::samples = ", samples, ": must be ≥ 1");
-  check_argument(scale_samples >= 0, "RecoveryOptions::scale_samples = ", scale_samples,
-                 ": must be ≥ 0");
-  check_argument(threads >= 0, "RecoveryOptions::threads = ", threads, ": must be ≥ 0");
-  check_argument(std::isfinite(obstacle_weight) && obstacle_weight >= 0,
-                 "RecoveryOptions::obstacle_weight = ", obstacle_weight,
-                 ": must be finite and ≥ 0");
+  check_option(motions >= 1, "RecoveryOptions::motions = ", motions, ": must be ≥ 1");
+  check_option(samples >= 1, "RecoveryOptions::samples = ", samples, ": must be ≥ 1");
+  check_option(scale_samples >= 0, "RecoveryOptions::scale_samples = ", scale_samples,
+               ": must be ≥ 0");
+  check_option(threads >= 0 && threads <= kMaxThreads, "RecoveryOptions::threads = ", threads,
+               ": must be in [0, ", kMaxThreads, "]");
+  check_option(std::isfinite(obstacle_weight) && obstacle_weight >= 0,
+               "RecoveryOptions::obstacle_weight = ", obstacle_weight, ": must be finite and ≥ 0");
   stomp.validate();
   SamplerOptions s = sampler;
   s.samples = samples;
@@ -113,14 +114,14 @@ void RecoveryOptions::validate() const {
   const FeatureSet features;
   bool positive = false;
   for (const auto& [name, w] : true_weights) {
-    check_input(name != kObstacle, "true weight '", name,
-                "': the obstacle weight is fixed (RecoveryOptions::obstacle_weight), not learned");
+    check_option(name != kObstacle, "true weight '", name,
+                 "': the obstacle weight is fixed (RecoveryOptions::obstacle_weight), not learned");
     features.index(name);  // throws for an unknown name, listing the valid ones
-    check_input(std::isfinite(w) && w >= 0, "true weight '", name, "' = ", w,
-                ": expected a finite number ≥ 0");
+    check_option(std::isfinite(w) && w >= 0, "true weight '", name, "' = ", w,
+                 ": expected a finite number ≥ 0");
     positive = positive || w > 0;
   }
-  check_input(positive, "true weights: none is positive (expected at least one weight > 0)");
+  check_option(positive, "true weights: none is positive (expected at least one weight > 0)");
 }
 
 const char* to_string(RecoveryResult::Status status) {
@@ -245,8 +246,9 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
     const auto t1 = Clock::now();
     std::vector<Demonstration> recorded;
     for (std::size_t p = 0; p < count; ++p) {
-      auto d = make_demonstrations(reaches[p].recorded, reaches[p].request.partner.get(), model,
-                                   scene, DemonstrationOptions{}, int(p));
+      const Motion partner = to_motion(pairs[p].partner);
+      auto d = make_demonstrations(reaches[p].recorded, &partner, model, scene,
+                                   DemonstrationOptions{}, int(p));
       recorded.push_back(std::move(d.front()));
     }
     FeatureData phis;
@@ -335,8 +337,9 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
     const Configuration end = planned.executed.positions.rightCols<1>();
     s.request.goal = palm_point(model, end);
     if (scene && !scene->empty()) s.request.goal_obstacle = scene->nearest_obstacle(s.request.goal);
-    auto d = make_demonstrations(s.recorded, s.request.partner.get(), model, scene,
-                                 DemonstrationOptions{}, int(demos.size()));
+    const Motion partner = to_motion(pairs[p].partner);
+    auto d = make_demonstrations(s.recorded, &partner, model, scene, DemonstrationOptions{},
+                                 int(demos.size()));
     demos.push_back(std::move(d.front()));
     synthetic.push_back(std::move(s));
   }
@@ -406,10 +409,12 @@ RecoveryResult recover(const std::vector<LoadedPair>& pairs,
   }
   const double mean_true = num_learned > 0 ? result.true_weights.mean() : 0.0;
   result.uniform_weights = Vector::Constant(num_learned, mean_true);
-  for (const char* group : {"all", "smoothness", "distance", "posture"}) {
+  std::vector<std::string> groups = features.groups();
+  groups.insert(groups.begin(), "all");
+  for (const std::string& group : groups) {
     std::vector<Index> rows;
     for (Index j = 0; j < num_learned; ++j) {
-      if (std::string(group) == "all" || group_of(result.names[std::size_t(j)]) == group) {
+      if (group == "all" || group_of(result.names[std::size_t(j)]) == group) {
         rows.push_back(j);
       }
     }

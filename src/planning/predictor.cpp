@@ -11,12 +11,6 @@ namespace reachcast {
 
 Predictor::~Predictor() = default;
 
-Configuration PredictionRequest::partner_start() const {
-  check_argument(partner != nullptr && partner->num_frames() > 0,
-                 "PredictionRequest::partner_start: no partner motion");
-  return partner->positions.col(0);
-}
-
 void validate_request(const HumanModel& model, const PredictionRequest& request) {
   const std::string where =
       "prediction request" + (request.name.empty() ? std::string() : " " + request.name);
@@ -26,10 +20,6 @@ void validate_request(const HumanModel& model, const PredictionRequest& request)
               " (one column per configuration) or no column");
   check_input(request.history.allFinite(), where, ": 'history' has a non-finite value");
   check_input(request.goal.allFinite(), where, ": 'goal' has a non-finite value");
-  if (request.partner) {
-    check_input(request.partner->num_frames() > 0 && request.partner->positions.allFinite(), where,
-                ": the partner's motion is empty or has a non-finite value");
-  }
   check_input(std::isfinite(request.duration) && request.duration > 0, where,
               ": 'duration' = ", request.duration,
               " s, expected a positive finite number of seconds");

@@ -25,7 +25,7 @@ const PredictorEntry& PredictorRegistry::find(const std::string& method) const {
     if (e.matches(method)) return e;
   }
   throw OptionError(
-      detail::concat("unknown method '", bounded_text(method), "', expected one of ", names()));
+      detail::concat("unknown method '", excerpt(method), "', expected one of ", names()));
 }
 
 std::string PredictorRegistry::names() const {

@@ -49,7 +49,7 @@ class NearestNeighbourTest : public ::testing::Test {
     r.start = m.active.positions.col(0);
     r.goal = palm(*model_, m.active.positions.col(m.active.num_frames() - 1));
     r.duration = m.active.duration();
-    r.partner = std::make_shared<const Motion>(to_motion(m.partner));
+    r.partner = std::make_shared<const RecordedHumanPartner>(*model_, to_motion(m.partner));
     r.limits = training_limits(*model_);
     return r;
   }
@@ -171,12 +171,17 @@ TEST_F(NearestNeighbourTest, PartnerWeightMakesThePartnerStartDecide) {
   const NearestNeighbourPredictor predictor(*model_, *motions_, options);
   const TrainingMotion& query = motions_->at(3);
   const NeighbourMatch match = predictor.nearest(request_for(query), query.name);
-  const Vector3 partner = palm(*model_, query.partner.positions.col(0));
+  // The score compares the partners' start wrists (a point every partner supplies).
+  auto wrist = [&](const Recording& r) {
+    KinematicsData fk;
+    forward_kinematics(*model_, r.positions.col(0), &fk);
+    return Vector3(fk.point(Point::wrist));
+  };
+  const Vector3 partner = wrist(query.partner);
   EXPECT_GT(match.partner_distance, 0.0);
   for (const TrainingMotion& other : *motions_) {
     if (other.name == query.name) continue;
-    EXPECT_LE(match.partner_distance,
-              (palm(*model_, other.partner.positions.col(0)) - partner).norm() + 1e-9);
+    EXPECT_LE(match.partner_distance, (wrist(other.partner) - partner).norm() + 1e-9);
   }
 }
 
@@ -186,11 +191,11 @@ TEST_F(NearestNeighbourTest, RejectsEmptySetsAndExcludingEverything) {
   const NearestNeighbourPredictor predictor(*model_, {m});
   EXPECT_THROW(predictor.nearest(request_for(m), m.name), InputError);
   TrainingMotion broken = m;
-  broken.partner.positions = broken.partner.positions.leftCols(3);
+  broken.partner.positions.conservativeResize(Eigen::NoChange, 3);
   EXPECT_THROW(NearestNeighbourPredictor(*model_, {broken}), InputError);
   NearestNeighbourOptions options;
   options.partner_weight = -1.0;
-  EXPECT_THROW(NearestNeighbourPredictor(*model_, {m}, options), std::invalid_argument);
+  EXPECT_THROW(NearestNeighbourPredictor(*model_, {m}, options), OptionError);
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <thread>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -17,6 +19,8 @@ namespace reachcast {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 
 // A folder per process and test (tests may run in parallel processes).
 fs::path temp_dir() {
@@ -73,10 +77,10 @@ TEST(Normalization, FixedUsesTheReferenceConstants) {
   range[dof::kElbowZ] = 0.5;
   const FeatureNormalization n = fixed_normalization(set.names(), range);
   EXPECT_EQ(n.mode, FeatureNormalization::Mode::fixed);
-  EXPECT_EQ(n.scale[0], 0.1519);
-  EXPECT_EQ(n.scale[3], 8.65e-11);
-  EXPECT_EQ(n.scale[4], 32.9508 / 100);
-  EXPECT_EQ(n.scale[7], 9.62e-08);
+  EXPECT_EQ(n.scale[set.index("smoothness/config_length")], 0.1519);
+  EXPECT_EQ(n.scale[set.index("smoothness/config_jerk")], 8.65e-11);
+  EXPECT_EQ(n.scale[set.index("smoothness/task_length")], 32.9508 / 100);
+  EXPECT_EQ(n.scale[set.index("smoothness/task_jerk")], 9.62e-08);
   EXPECT_EQ(n.scale[set.index("distance/wrist-wrist")], 1.0);
   EXPECT_DOUBLE_EQ(n.scale[set.index("posture/rElbowZ")], 1.0 / (0.5 * 70));
   EXPECT_DOUBLE_EQ(n.scale[set.index("posture/TorsoX")], 1.0 / (2.0 * 70));
@@ -142,19 +146,20 @@ TEST(Weights, EffectiveWeightsFoldTheScaleAndListMissingFeatures) {
   WeightMatch match;
   const Vector w = fw.effective_weights(set, &match);
   ASSERT_EQ(w.size(), set.size());
-  EXPECT_DOUBLE_EQ(w[3], 2.0 * 8.65e-11);
+  const int jerk = set.index("smoothness/config_jerk");
+  EXPECT_DOUBLE_EQ(w[jerk], 2.0 * 8.65e-11);
   EXPECT_DOUBLE_EQ(w[set.index("posture/rElbowZ")], 3.0 / (1.5 * 70));
-  EXPECT_EQ(w.cwiseAbs().sum(), std::abs(w[3]) + std::abs(w[set.index("posture/rElbowZ")]));
-  EXPECT_EQ(match.missing.size(), 35u);
+  EXPECT_EQ(w.cwiseAbs().sum(), std::abs(w[jerk]) + std::abs(w[set.index("posture/rElbowZ")]));
+  EXPECT_EQ(match.missing.size(), std::size_t(set.size() - 2));
   EXPECT_TRUE(match.ignored.empty());
 
   // Mode none: scale 1.
   fw.normalization = {};
-  EXPECT_EQ(fw.effective_weights(set)[3], 2.0);
+  EXPECT_EQ(fw.effective_weights(set)[jerk], 2.0);
 
   // A known feature the set disables is ignored and reported.
   FeatureSetOptions o;
-  o.posture = false;
+  o.groups = {"smoothness", "distance", "obstacle"};
   const FeatureSet no_posture(o);
   fw.effective_weights(no_posture, &match);
   EXPECT_EQ(match.ignored, std::vector<std::string>{"posture/rElbowZ"});
@@ -211,16 +216,73 @@ TEST(Weights, WeightWithoutScaleIsAnInputError) {
   EXPECT_TRUE(fw.effective_weights(set).isZero(0.0));
 }
 
-TEST(Weights, SaveIntoMissingFolderIsAnInputErrorAndLeavesNoFile) {
+TEST(Weights, SaveCreatesMissingFoldersAndLeavesNoTemporaryFile) {
   const FeatureSet set;
   const fs::path file = temp_dir() / "no" / "such" / "dir" / "w.json";
-  EXPECT_NE(error_of([&] { save_weights(sample_weights(set), file.string()); }).find(file.string()),
-            std::string::npos);
-  EXPECT_FALSE(fs::exists(file));
+  fs::remove_all(temp_dir() / "no");
+  save_weights(sample_weights(set), file.string());
+  EXPECT_EQ(load_weights(file.string()).weights, sample_weights(set).weights);
+  EXPECT_EQ(std::distance(fs::directory_iterator(file.parent_path()), fs::directory_iterator()), 1);
   FeatureWeights bad;
   bad.info["x"] = "{broken";
   EXPECT_THROW(save_weights(bad, (temp_dir() / "x.json").string()), InputError);
   EXPECT_FALSE(fs::exists(temp_dir() / "x.json"));
+  EXPECT_THAT(error_of([&] { save_weights(sample_weights(set), temp_dir().string()); }),
+              HasSubstr("exists and is a folder"));
+}
+
+// Two threads saving the same file never share a temporary file: both finish, and the file is
+// one of the two complete versions.
+TEST(Weights, ConcurrentSavesOfTheSameFileBothFinish) {
+  const FeatureSet set;
+  const fs::path file = temp_dir() / "concurrent" / "w.json";
+  FeatureWeights a = sample_weights(set), b = sample_weights(set);
+  b.info["run"] = "2";
+  int failures = 0;
+  int other_failures = 0;
+  std::thread other([&] {
+    for (int i = 0; i < 50; ++i) {
+      try {
+        save_weights(a, file.string());
+      } catch (const InputError&) {
+        ++other_failures;
+      }
+    }
+  });
+  for (int i = 0; i < 50; ++i) {
+    try {
+      save_weights(b, file.string());
+    } catch (const InputError&) {
+      ++failures;
+    }
+  }
+  other.join();
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(other_failures, 0);
+  const FeatureWeights back = load_weights(file.string());
+  EXPECT_EQ(back.weights, a.weights);  // the same in both versions
+  EXPECT_TRUE(back.info.count("run") == 0 || back.info.at("run") == "2");
+  EXPECT_EQ(std::distance(fs::directory_iterator(file.parent_path()), fs::directory_iterator()), 1);
+}
+
+TEST(Weights, InputBeyondTheReadersLimitsIsRefused) {
+  const fs::path dir = temp_dir();
+  auto load_text = [&](const std::string& text) {
+    write_text(dir / "bad.json", text);
+    return error_of([&] { load_weights((dir / "bad.json").string()); });
+  };
+  EXPECT_THAT(load_text(R"({"weights": {"smoothness/config_jerk": 1e400}})"),
+              HasSubstr("out of the range of a double"));
+  EXPECT_THAT(
+      load_text(R"({"weights": )" + std::string(100000, '[') + std::string(100000, ']') + "}"),
+      HasSubstr("nested deeper than the limit of 64 levels"));
+  const std::string m = load_text(R"({"weights": {"smoothness/config_jerk": ")" +
+                                  std::string(1'000'000, 'x') + R"("}})");
+  EXPECT_THAT(m, HasSubstr("(1000000 characters)"));
+  EXPECT_LT(m.size(), 300u);
+  EXPECT_THAT(load_text(R"({"weights": {"smoothness/config_jerk": )" + std::string(1'000'000, '1')),
+              AllOf(HasSubstr("invalid JSON"), ::testing::Not(HasSubstr(std::string(100, '1')))));
+  EXPECT_THAT(error_of([&] { load_weights(dir.string()); }), HasSubstr("is a folder"));
 }
 
 }  // namespace

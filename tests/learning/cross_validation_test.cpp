@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "reachcast/core/error.hpp"
+
 namespace reachcast {
 namespace {
 
@@ -111,7 +113,7 @@ TEST(CrossValidationTest, OneGroupIsAStatus) {
   EXPECT_EQ(r.best_index, -1);
   CrossValidationOptions bad;
   bad.regularizers = {-1.0};
-  EXPECT_THROW(cross_validate(data, bad), std::invalid_argument);
+  EXPECT_THROW(cross_validate(data, bad), OptionError);
 }
 
 }  // namespace

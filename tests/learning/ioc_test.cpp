@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "reachcast/core/error.hpp"
+
 namespace reachcast {
 namespace {
 
@@ -192,7 +194,7 @@ TEST(IocTest, FixedFeaturesAreNotLearnedAndWeightsFileRoundTrips) {
 
   IocOptions bad;
   bad.tolerance = 0.0;
-  EXPECT_THROW(learn_weights(data, bad), std::invalid_argument);
+  EXPECT_THROW(learn_weights(data, bad), OptionError);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "planning/planning_data.hpp"
+#include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/planning/ik.hpp"
 
@@ -247,7 +248,7 @@ TEST(GoalSetProjection, ValidatesOptionsAndMetric) {
   const HumanModel model = HumanModel::load_default();
   GoalSetOptions bad;
   bad.step_size = 0;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_THROW(bad.validate(), OptionError);
   EXPECT_THROW(GoalSetProjection(
                    model, TrajectoryMetric(10, SmoothnessOrder::acceleration, EndCondition::fixed)),
                std::invalid_argument);

@@ -5,6 +5,7 @@
 #include <LBFGSB.h>  // LBFGSpp (header-only, installed at the include root)
 #include <gtest/gtest.h>
 
+#include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
 #include "reachcast/planning/metric.hpp"
 
@@ -247,7 +248,7 @@ TEST(JointLimitProjection, ReportsInfeasibleLimitsAndValidatesOptions) {
   EXPECT_EQ(r.status, JointLimitStatus::infeasible);
   EXPECT_FALSE(r.usable());
   EXPECT_NE(r.brief_report().find("infeasible"), std::string::npos);
-  EXPECT_THROW(JointLimitProjectionOptions({-1.0, 0}).validate(), std::invalid_argument);
+  EXPECT_THROW(JointLimitProjectionOptions({-1.0, 0}).validate(), OptionError);
 }
 
 }  // namespace

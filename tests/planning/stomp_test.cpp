@@ -6,6 +6,7 @@
 
 #include "planning/planning_data.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/parallel.hpp"
 #include "reachcast/planning/feature_cost.hpp"
 #include "reachcast/scene/scene.hpp"
 
@@ -241,8 +242,7 @@ TEST_F(StompRealReach, ShortRunWithRealFeatures) {
   FeatureContext context;
   context.model = &model_;
   context.scene = &scene;
-  context.has_partner = true;
-  context.partner = partner.col(0);
+  context.partner = human_partner_state(model_, partner.col(0));
   context.goal_obstacle = scene.nearest_obstacle(reach_.goal);
   const FeatureSet features;
   const FeatureCost cost(features, context, Vector::Ones(features.size()));
@@ -306,6 +306,13 @@ TEST(StompOptions, ValidateNamesFieldAndConstraint) {
   options = StompOptions{};
   options.num_reused_rollouts = 20;
   EXPECT_THROW(options.validate(), OptionError);
+  options = StompOptions{};
+  options.num_threads = -5;
+  EXPECT_THROW(options.validate(), OptionError);
+  options.num_threads = kMaxThreads + 1;
+  EXPECT_THROW(options.validate(), OptionError);
+  options.num_threads = kMaxThreads;
+  EXPECT_NO_THROW(options.validate());
 }
 
 }  // namespace

@@ -55,8 +55,8 @@ E parse_enum(std::string_view text, std::string_view what) {
   for (const auto& [v, name] : EnumNames<E>::values) {
     if (name == text) return v;
   }
-  throw OptionError(detail::concat(what, ": '", bounded_text(text), "' is not known, expected ",
-                                   enum_choices<E>()));
+  throw OptionError(
+      detail::concat(what, ": '", excerpt(text), "' is not known, expected ", enum_choices<E>()));
 }
 
 }  // namespace reachcast

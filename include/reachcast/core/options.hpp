@@ -243,7 +243,7 @@ class OptionTable {
     for (const auto& e : entries_) {
       names += (names.empty() ? "" : ", ") + e.name + (e.is_group ? ".*" : "");
     }
-    throw OptionError(detail::concat("option '", bounded_text(join(parent, std::string(path))),
+    throw OptionError(detail::concat("option '", excerpt(join(parent, std::string(path))),
                                      "' is not known, expected one of ",
                                      parent.empty() ? "" : parent + ".", "{", names, "}"));
   }
@@ -268,7 +268,7 @@ class OptionTable {
 template <class S>
 void set_option(S* options, std::string_view assignment) {
   const auto eq = assignment.find('=');
-  check_option(eq != std::string_view::npos && eq > 0, "--set '", bounded_text(assignment),
+  check_option(eq != std::string_view::npos && eq > 0, "--set '", excerpt(assignment),
                "': expected key=value, e.g. stomp.seed_timing=uniform");
   S::fields().set(options, assignment.substr(0, eq), assignment.substr(eq + 1));
 }

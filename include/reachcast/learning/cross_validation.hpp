@@ -34,7 +34,7 @@ struct CrossValidationOptions {
   int threads = 1;  ///< parallel (θ, fold) jobs; 0 = hardware. Results do not depend on it.
 
   static const OptionTable<CrossValidationOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

@@ -57,7 +57,7 @@ struct IocOptions {
   std::map<std::string, double> fixed_weights{{"obstacle/penetration", 1000.0}};
 
   static const OptionTable<IocOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

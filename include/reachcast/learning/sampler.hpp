@@ -18,7 +18,8 @@
 ///  5. features Φ with the demonstration's FeatureContext (feature_context(): history, partner,
 ///     goal obstacle, contact rule); FeatureWorkspace::in_collision rejects the attempt, relative
 ///     to the demonstration's own penetration when the demonstration collides (see
-///     SamplerOptions::strict_collision).
+///     SamplerOptions::strict_collision; both penetrations per waypoint from
+///     FeatureWorkspace::penetration).
 /// A failed projection (limits infeasible, goal not reached within goal_set.tolerance) also
 /// rejects the attempt. A sample slot whose max_attempts attempts are all rejected stays empty.
 ///
@@ -97,7 +98,7 @@ struct SamplerOptions {
   /// The 2016 code's behaviour: joint limits projected in the fixed-end metric.
   static SamplerOptions original_2016();
   static const OptionTable<SamplerOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint (including a
+  /// @throws OptionError naming the field, its value and the constraint (including a
   /// goal-set tolerance above 5 mm).
   void validate() const;
 };

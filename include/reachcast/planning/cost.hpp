@@ -8,6 +8,7 @@
 #include "reachcast/core/trajectory.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/model/human_model.hpp"
+#include "reachcast/scene/partner.hpp"
 
 namespace reachcast {
 
@@ -47,9 +48,9 @@ struct PlanContext {
   const HumanModel* model = nullptr;  ///< required
   const Scene* scene = nullptr;       ///< static obstacles; nullptr = none
   int goal_obstacle = -1;             ///< obstacle holding the goal (contact rule), −1 = none
-  /// The partner's motion from the prediction's start (nullptr = no partner); the cost reads it
-  /// at `time` (and over the plan's horizon if it forecasts).
-  std::shared_ptr<const Motion> partner;
+  /// The partner, time 0 = the prediction's start (nullptr = no partner); the cost reads it at
+  /// `time` (and over the plan's horizon if it forecasts).
+  std::shared_ptr<const Partner> partner;
   double time = 0.0;      ///< s, the plan's start since the prediction's start
   double duration = 0.0;  ///< s, the plan's duration
   /// kNumDof × H configurations executed before the plan's start, oldest first.

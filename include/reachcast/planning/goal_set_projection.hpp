@@ -44,7 +44,7 @@ struct GoalSetOptions {
   DofMask movable = arm_dofs();
 
   static const OptionTable<GoalSetOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

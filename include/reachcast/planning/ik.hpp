@@ -27,7 +27,7 @@ struct IkOptions {
   DofMask movable = arm_dofs();
 
   static const OptionTable<IkOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 

@@ -66,7 +66,7 @@ struct JointLimitProjectionOptions {
   int max_iterations = 0;
 
   static const OptionTable<JointLimitProjectionOptions>& fields();
-  /// @throws std::invalid_argument naming the field, its value and the constraint.
+  /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
 
