@@ -9,7 +9,6 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
-#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -55,7 +54,7 @@ class MissingFile : public std::runtime_error {
 /// Runs `read`; an InputError whose message names one of `paths` that does not exist is rethrown
 /// as MissingFile with the same message.
 template <class F>
-auto reading(std::initializer_list<std::string> paths, F&& read) -> decltype(read()) {
+auto reading(const std::vector<std::string>& paths, F&& read) -> decltype(read()) {
   try {
     return read();
   } catch (const InputError& e) {

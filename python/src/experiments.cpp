@@ -99,6 +99,20 @@ void bind_experiments(py::module_& m) {
        kOptionsDoc)
           .c_str());
   m.def(
+      "merge_experiment",
+      [](const std::vector<fs::path>& parts, const fs::path& output, bool force,
+         const HumanModel* model) {
+        std::vector<std::string> dirs;
+        for (const auto& p : parts) dirs.push_back(p.string());
+        const std::string out = output.string();
+        const HumanModel& hm = model_or_default(model);
+        py::gil_scoped_release release;
+        return reading(dirs, [&] { return merge_experiment(dirs, hm, out, force); });
+      },
+      py::arg("parts"), py::arg("output"), py::arg("force") = false, py::arg("model") = nullptr,
+      "Joins the output folders of every shard K/N of one run (options {\"shard\": \"K/N\"}) "
+      "into the outputs of one unsharded run in `output` (as `reachcast experiment merge`).");
+  m.def(
       "run_interference",
       [](const fs::path& train, const fs::path& test, const fs::path& output,
          const py::object& scene, double threshold, const py::object& options,

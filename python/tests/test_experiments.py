@@ -52,6 +52,27 @@ def test_generalization_rows_equal_cli_scores(cli, split, embedded, tmp_path):
             assert row[key] == pytest.approx(float(line[key]), rel=0, abs=1e-9), key
 
 
+def test_shards_merge_to_the_unsharded_rows(split, embedded, tmp_path):
+    train, test = split
+    scene = embedded / "scene.json"
+    whole = reachcast.run_generalization(train, test, tmp_path / "whole", scene=scene, options=FAST)
+    parts = [tmp_path / f"part{k}" for k in (1, 2)]
+    for k, part in enumerate(parts, 1):
+        shard = reachcast.run_generalization(train, test, part, scene=scene,
+                                             options={**FAST, "shard": f"{k}/2"})
+        assert 0 < len(shard.rows) < len(whole.rows)
+    merged = reachcast.merge_experiment(parts, tmp_path / "merged")
+    key = ("method", "replan", "motion", "run", "status", "dtw_task", "dtw_joints", "sal_task",
+           "sal_joints")
+    assert [[r[k] for k in key] for r in merged.rows] == [[r[k] for k in key] for r in whole.rows]
+    assert (tmp_path / "merged" / "scores.csv").read_text() == (
+        tmp_path / "whole" / "scores.csv").read_text()
+    with pytest.raises(ValueError, match="shard 2/2 is missing"):
+        reachcast.merge_experiment(parts[:1], tmp_path / "alone")
+    with pytest.raises(FileNotFoundError, match="no-part"):
+        reachcast.merge_experiment([parts[0], tmp_path / "no-part"], tmp_path / "missing")
+
+
 def test_leave_one_out_and_interference(split, embedded, tmp_path):
     scene = embedded / "scene.json"
     loo = reachcast.run_leave_one_out(embedded, scene, tmp_path / "loo", options=FAST)
