@@ -105,4 +105,6 @@ endif()
 add_test(NAME Packaging.InstalledPrefix
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/packaging_test.sh ${PROJECT_BINARY_DIR}
     ${PROJECT_SOURCE_DIR} ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} ${packaging_python})
-set_tests_properties(Packaging.InstalledPrefix PROPERTIES TIMEOUT 300)
+# The consumer is compiled with the build's flags (the sanitizer stage's library needs them).
+set_tests_properties(Packaging.InstalledPrefix PROPERTIES TIMEOUT 300
+  ENVIRONMENT "REACHCAST_CONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS}")

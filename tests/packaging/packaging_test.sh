@@ -3,6 +3,7 @@
 # a find_package(reachcast) consumer configured, built and run; the installed CLI finding its
 # model, limits and embedded demo data; the installed Python module imported.
 #   packaging_test.sh BUILD_DIR SOURCE_DIR GENERATOR CXX_COMPILER [PYTHON PYTHON_SITE_DIR]
+# The consumer's compiler flags: $REACHCAST_CONSUMER_CXX_FLAGS.
 set -euo pipefail
 build=$1; src=$2; generator=$3; cxx=$4; python=${5:-}; site=${6:-}
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -10,7 +11,8 @@ prefix=$work/prefix
 cmake --install "$build" --prefix "$prefix" > /dev/null
 
 cmake -S "$src/tests/packaging" -B "$work/consumer" -G "$generator" -DCMAKE_CXX_COMPILER="$cxx" \
-  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > /dev/null
+  -DCMAKE_CXX_FLAGS="${REACHCAST_CONSUMER_CXX_FLAGS:-}" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$work/consumer" > /dev/null
 "$work/consumer/consumer" "$prefix/share/reachcast/models/human23.urdf"
 
