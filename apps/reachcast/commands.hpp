@@ -55,7 +55,6 @@ inline const CLI::Validator kSeed(
     },
     "SEED");
 
-
 /// Where the embedded recordings (data/tro2016) are looked for, in order: $REACHCAST_EMBEDDED_DATA
 /// alone if it is set, else the source tree's data/ and the installed share/reachcast/data beside
 /// the program.

@@ -21,8 +21,7 @@ void bind_features(py::module_& m) {
       "feature_groups", [] { return FeatureSet().groups(); },
       "Groups of the registered feature terms, in Φ order.");
   m.def(
-      "feature_names",
-      [](const py::object& groups) { return feature_set(groups).names(); },
+      "feature_names", [](const py::object& groups) { return feature_set(groups).names(); },
       py::arg("groups") = py::none(),
       "Names of the features of the terms of `groups` (default: every registered term), in Φ "
       "order.");
