@@ -624,6 +624,12 @@ ExperimentResult run_plan(const ExperimentInput& input,
     run_rows(plan, rows, model, options, out, say, started, &result, &outputs);
     if (shard.count > 1) {
       write_part(input, options, plan, rows, result, outputs, out);
+      // The result holds the rows this part computed, in the order of the whole run's rows.
+      std::sort(rows.begin(), rows.end());
+      std::vector<ScoreRow> computed;
+      for (const int r : rows) computed.push_back(std::move(result.rows[size_t(r)]));
+      result.rows = std::move(computed);
+      for (const auto& row : result.rows) result.failed_rows += row.status != "ok";
       result.seconds = since(started);
       say("wrote part " + options.shard + " of the experiment to " + out_dir + " (" +
           std::to_string(rows.size()) + " of " + std::to_string(plan.tasks.size()) +

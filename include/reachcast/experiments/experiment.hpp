@@ -154,7 +154,8 @@ struct PathPlot {
 /// What an experiment produced (also written to the output folder).
 struct ExperimentResult {
   std::string protocol;
-  std::vector<ScoreRow> rows;  ///< sorted by method order, replan, motion, run
+  /// Sorted by method order, replan, motion, run; a shard's (shard K/N) are the rows it computed.
+  std::vector<ScoreRow> rows;
   std::vector<ClassificationAccuracy> accuracy;
   std::vector<PathPlot> paths;
   std::vector<std::string> warnings;
