@@ -2,13 +2,15 @@
 
 #include <algorithm>
 
+#include "../model/detail/joint_centres_batch.hpp"
+
 namespace reachcast {
 
 void compute_kinematics(const HumanModel& model,
                         const Trajectory& trajectory,
                         const Matrix& history,
                         const KinematicsNeeds& needs,
-                        KinematicsData* scratch,
+                        KinematicsData* /*scratch: unused, the batch needs none*/,
                         TrajectoryKinematics* kinematics) {
   constexpr int kPad = TrajectoryKinematics::kPadding;
   constexpr int kRows = TrajectoryKinematics::kRows;
@@ -34,22 +36,14 @@ void compute_kinematics(const HumanModel& model,
   // configurations, or copies of the first waypoint; copies of the last waypoint after.
   Matrix& points = k.joint_centres;
   if (points.cols() < columns || points.rows() != kRows) points.resize(kRows, columns);
-  for (Index i = 0; i < n; ++i) {
-    const Configuration qi = q.col(i);
-    forward_kinematics(model, qi, scratch);
-    for (int p = 0; p < kNumPoints; ++p) points.block<3, 1>(3 * p, kPad + i) = scratch->points[p];
-  }
+  detail::joint_centres_batch(model, q.data(), kNumDof, n, points.data() + kPad * kRows, kRows);
   if (!needs.padding) return;
-  for (int c = 0; c < kPad; ++c) {
-    if (h == 0) {
-      points.col(c) = points.col(kPad);
-    } else {
-      const Configuration qh = padded.col(c);
-      forward_kinematics(model, qh, scratch);
-      for (int p = 0; p < kNumPoints; ++p) points.block<3, 1>(3 * p, c) = scratch->points[p];
-    }
-    points.col(kPad + n + c) = points.col(kPad + n - 1);
+  if (h == 0) {
+    for (int c = 0; c < kPad; ++c) points.col(c) = points.col(kPad);
+  } else {
+    detail::joint_centres_batch(model, padded.data(), kNumDof, kPad, points.data(), kRows);
   }
+  for (int c = 0; c < kPad; ++c) points.col(kPad + n + c) = points.col(kPad + n - 1);
 }
 
 TermWorkspace::~TermWorkspace() = default;

@@ -96,6 +96,32 @@ TEST(Kinematics, BatchAgreesWithSingleAndRestingPostureHangsArm) {
   EXPECT_NEAR(rest.point(Point::wrist).z() - rest.point(Point::pelvis).z(), -0.28, 0.05);
 }
 
+// The batched joint centres (structure of arrays, no frames) must reproduce the per-configuration
+// chain value for value, for any count (blocks with a remainder) and for angles in all quadrants.
+TEST(Kinematics, BatchedJointCentresEqualSingleExactly) {
+  const HumanModel model = HumanModel::load_default();
+  RandomStream rng(5);
+  for (const Index n : {Index(1), Index(7), Index(8), Index(37)}) {
+    Matrix positions(kNumDof, n);
+    for (Index c = 0; c < n; ++c) {
+      for (int d = 0; d < kNumDof; ++d) {
+        positions(d, c) = model.resting_posture()[d] + 8.0 * (rng.uniform() - 0.5);
+      }
+    }
+    Matrix points;
+    forward_kinematics_batch(model, positions, &points);
+    ASSERT_EQ(points.rows(), 3 * kNumPoints);
+    ASSERT_EQ(points.cols(), n);
+    for (Index c = 0; c < n; ++c) {
+      KinematicsData data;
+      forward_kinematics(model, positions.col(c), &data);
+      for (int k = 0; k < kNumPoints; ++k) {
+        for (int e = 0; e < 3; ++e) EXPECT_EQ(points(3 * k + e, c), data.points[k][e]);
+      }
+    }
+  }
+}
+
 TEST(HumanModel, RejectsMissingFileAndUnknownDof) {
   EXPECT_THROW(HumanModel::load("/nonexistent/model.urdf"), InputError);
   const HumanModel model = HumanModel::load_default();

@@ -4,18 +4,26 @@
 // DoFs per configuration); this inlines to a few dozen flops, against ~15 ns per libm sincos.
 // Accurate to a few 1e-16 for |angle| < 1e5 (tested against std::sin/std::cos).
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
 namespace reachcast::detail {
 
-inline void fast_sincos(double x, double* sin_out, double* cos_out) {
+// The shared body of fast_sincos and fast_sincos_lanes: the polynomials on the reduced angle,
+// and y = x·2/π rounded, offset by 1.5·2^52 so that its low mantissa bits hold the quadrant.
+struct SincosParts {
+  double s, c, y;
+};
+
+inline SincosParts sincos_parts(double x) {
   constexpr double kTwoOverPi = 0.63661977236758134308;
   constexpr double kPio2Hi = 1.57079632673412561417e+00;  // 33 bits: q·kPio2Hi is exact
   constexpr double kPio2Lo = 6.07710050650619224932e-11;
   // Round to nearest with the 1.5·2^52 trick (no libm call on baseline x86-64).
   constexpr double kRound = 6755399441055744.0;
-  const double q = (x * kTwoOverPi + kRound) - kRound;
+  const double y = x * kTwoOverPi + kRound;
+  const double q = y - kRound;
   const double r = (x - q * kPio2Hi) - q * kPio2Lo;
   const double z = r * r;
   const double s = r + r * z *
@@ -37,23 +45,47 @@ inline void fast_sincos(double x, double* sin_out, double* cos_out) {
                          1.38888888888730564116e-3) *
                             z +
                         4.16666666666665929218e-2);
-  switch (static_cast<std::int64_t>(q) & 3) {
+  return {s, c, y};
+}
+
+inline void fast_sincos(double x, double* sin_out, double* cos_out) {
+  const SincosParts f = sincos_parts(x);
+  constexpr double kRound = 6755399441055744.0;
+  switch (static_cast<std::int64_t>(f.y - kRound) & 3) {
     case 0:
-      *sin_out = s;
-      *cos_out = c;
+      *sin_out = f.s;
+      *cos_out = f.c;
       break;
     case 1:
-      *sin_out = c;
-      *cos_out = -s;
+      *sin_out = f.c;
+      *cos_out = -f.s;
       break;
     case 2:
-      *sin_out = -s;
-      *cos_out = -c;
+      *sin_out = -f.s;
+      *cos_out = -f.c;
       break;
     default:
-      *sin_out = -c;
-      *cos_out = s;
+      *sin_out = -f.c;
+      *cos_out = f.s;
       break;
+  }
+}
+
+// fast_sincos of `Lanes` angles, with the same results: the quadrant is read from the low bits
+// of y (exact while |x·2/π| < 2^51) and applied by selects and sign flips, without a branch, so
+// the loop vectorises.
+template <int Lanes>
+inline void fast_sincos_lanes(const double* x, double* sin_out, double* cos_out) {
+  for (int b = 0; b < Lanes; ++b) {
+    const SincosParts f = sincos_parts(x[b]);
+    const std::uint64_t quadrant = std::bit_cast<std::uint64_t>(f.y);
+    const std::uint64_t odd = 0 - (quadrant & 1), flip = (quadrant & 2) << 62;
+    const std::uint64_t s = std::bit_cast<std::uint64_t>(f.s),
+                        c = std::bit_cast<std::uint64_t>(f.c);
+    const std::uint64_t sin_bits = (c & odd) | (s & ~odd);
+    const std::uint64_t cos_bits = ((s ^ (std::uint64_t(1) << 63)) & odd) | (c & ~odd);
+    sin_out[b] = std::bit_cast<double>(sin_bits ^ flip);
+    cos_out[b] = std::bit_cast<double>(cos_bits ^ flip);
   }
 }
 
