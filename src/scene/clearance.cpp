@@ -112,6 +112,20 @@ double arm_clearance(const HumanModel& model,
       ws.active_distance.push_back(sd);
     }
     if (ws.active.empty()) continue;
+    // Nearest colliders first: each sphere finds its minimum early, and once a collider's lower
+    // bound reaches the threshold or the clearance found, so do all after it. The minimum does
+    // not depend on the order.
+    for (std::size_t a = 1; a < ws.active.size(); ++a) {
+      const double d = ws.active_distance[a];
+      const int c = ws.active[a];
+      std::size_t b = a;
+      for (; b > 0 && ws.active_distance[b - 1] > d; --b) {
+        ws.active_distance[b] = ws.active_distance[b - 1];
+        ws.active[b] = ws.active[b - 1];
+      }
+      ws.active_distance[b] = d;
+      ws.active[b] = c;
+    }
     if (!spheres_placed) {
       arm_spheres(model, layout, joint_centres, ws.spheres.data());
       spheres_placed = true;
@@ -124,7 +138,7 @@ double arm_clearance(const HumanModel& model,
       double clearance = std::numeric_limits<double>::infinity();
       for (std::size_t a = 0; a < num_active; ++a) {
         const double lower = ws.active_distance[a] - offset;
-        if (lower >= threshold || lower >= clearance) continue;
+        if (lower >= threshold || lower >= clearance) break;  // so are the farther ones
         clearance = std::min(
             clearance, colliders[ws.active[a]].signed_distance(sphere.centre) - sphere.radius);
       }
