@@ -1,6 +1,7 @@
 // Full feature evaluation (all 37 terms: smoothness, partner distances, posture, obstacles) of a
 // real 100-waypoint T-RO reach with its partner and the table. STOMP evaluates ~15 of these per
-// iteration, so this bounds the cost side of the ≤ 1 ms iteration budget.
+// iteration, so this bounds the cost side of the ≤ 0.5 ms iteration budget (DESIGN.md: ≤ 15 µs
+// each).
 #include <benchmark/benchmark.h>
 
 #include "reachcast/features/feature_set.hpp"

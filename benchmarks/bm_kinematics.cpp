@@ -1,4 +1,4 @@
-// Forward kinematics of the 23-DoF model. Budget (DESIGN.md): ≤ 0.2 µs per configuration.
+// Forward kinematics of the 23-DoF model. Budget (DESIGN.md): ≤ 0.1 µs per configuration, batched.
 #include <benchmark/benchmark.h>
 
 #include "reachcast/core/random.hpp"
@@ -39,10 +39,23 @@ void BM_ForwardKinematicsBatch100(benchmark::State& state) {
     forward_kinematics_batch(model, q, &points, &quats);
     benchmark::DoNotOptimize(points.data());
   }
-  // Items are configurations, so the reported time per item compares with the 0.2 µs budget.
+  // Items are configurations, so the reported time per item compares with the 0.1 µs budget.
   state.SetItemsProcessed(state.iterations() * 100);
 }
 BENCHMARK(BM_ForwardKinematicsBatch100);
+
+// Joint centres only (no palm orientation): the batched structure-of-arrays chain the features use.
+void BM_JointCentresBatch100(benchmark::State& state) {
+  const HumanModel model = HumanModel::load_default();
+  const Matrix q = random_configurations(model, 100);
+  Matrix points(3 * kNumPoints, 100);
+  for (auto _ : state) {
+    forward_kinematics_batch(model, q, &points);
+    benchmark::DoNotOptimize(points.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 100);
+}
+BENCHMARK(BM_JointCentresBatch100);
 
 void BM_PalmJacobian(benchmark::State& state) {
   const HumanModel model = HumanModel::load_default();

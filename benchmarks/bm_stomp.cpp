@@ -1,7 +1,8 @@
 // Goal Set STOMP. Budgets (DESIGN.md, "Performance budgets"): one iteration of 20 rollouts (5
-// reused) with all features ≤ 1 ms; one full prediction ≤ 200 ms at 200 iterations (≤ 100 ms when
-// converged). For scale, MoveIt's STOMP core spends 1.2–1.5 ms per iteration at 23 DoF × 100
-// waypoints × 10 rollouts with no cost at all (BM_StompBare).
+// reused) with all features ≤ 0.5 ms; one full prediction ≤ 100 ms at 200 iterations (≤ 40 ms when
+// converged); a warm-started re-plan ≤ 20 ms; the bare update ≤ 0.2 ms. For scale, MoveIt's STOMP
+// core spends 1.2–1.5 ms per iteration at 23 DoF × 100 waypoints × 10 rollouts with no cost at all
+// (BM_StompBare).
 //
 // The reach is the first T-RO training pair (human_one active, human_two the partner held at its
 // first frame) with the table scene. The cost has all 37 features with learned-like weights: each
@@ -107,7 +108,7 @@ void BM_StompIteration(benchmark::State& state) {
   options.num_threads = int(state.range(0));
   const GoalSetStomp stomp(f.model, options);
   run(state, stomp, f.problem(true), *f.cost);
-  state.SetLabel("budget 1 ms/iteration");
+  state.SetLabel("budget 0.5 ms/iteration");
 }
 BENCHMARK(BM_StompIteration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -120,7 +121,7 @@ void BM_StompPrediction(benchmark::State& state) {
   options.num_threads = int(state.range(0));
   const GoalSetStomp stomp(f.model, options);
   run(state, stomp, f.problem(false), *f.cost);
-  state.SetLabel(converge ? "converged, budget 100 ms" : "200 iterations, budget 200 ms");
+  state.SetLabel(converge ? "converged, budget 40 ms" : "200 iterations, budget 100 ms");
 }
 BENCHMARK(BM_StompPrediction)
     ->ArgsProduct({{1, 2}, {0, 1}})
@@ -143,12 +144,35 @@ void BM_StompBare(benchmark::State& state) {
   const QuadraticCost cost(Matrix(), 0.0, 1.0);
   run(state, stomp, f.problem(true), cost);
   state.SetLabel(options.end == EndCondition::free
-                     ? "goal set; MoveIt STOMP core ~1.2-1.5 ms/iteration"
-                     : "fixed end; MoveIt STOMP core ~1.2-1.5 ms/iteration");
+                     ? "goal set, budget 0.2 ms; MoveIt STOMP core ~1.2-1.5 ms/iteration"
+                     : "fixed end, budget 0.2 ms; MoveIt STOMP core ~1.2-1.5 ms/iteration");
 }
 BENCHMARK(BM_StompBare)
     ->ArgsProduct({{1, 2}, {1, 0}})
     ->ArgNames({"threads", "goal_set"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// (d) A warm-started re-plan: the default options (convergence test on), started from the plan
+// of a full prediction, as the re-planner does every 0.1 s (budget 20 ms).
+void BM_StompWarmReplan(benchmark::State& state) {
+  const Fixture& f = fixture();
+  StompOptions options;
+  options.num_threads = int(state.range(0));
+  const GoalSetStomp stomp(f.model, options);
+  static const Trajectory previous = [&] {
+    StompProblem p = f.problem(false);
+    return stomp.plan(p, *f.cost).trajectory;
+  }();
+  StompProblem p = f.problem(false);
+  p.initial = &previous;
+  run(state, stomp, p, *f.cost);
+  state.SetLabel("warm start from a full plan, budget 20 ms");
+}
+BENCHMARK(BM_StompWarmReplan)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
