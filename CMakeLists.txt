@@ -103,6 +103,8 @@ add_library(reachcast
   src/baselines/gmm_gmr.cpp
   # prediction
   src/prediction/registry.cpp
+  src/prediction/online.cpp
+  src/prediction/stream.cpp
   # experiments
   src/experiments/experiment.cpp
   src/experiments/runner.cpp
@@ -162,7 +164,8 @@ add_executable(reachcast_cli
   apps/reachcast/cmd_recovery.cpp
   apps/reachcast/cmd_experiment.cpp
   apps/reachcast/cmd_options.cpp
-  apps/reachcast/cmd_view.cpp)
+  apps/reachcast/cmd_view.cpp
+  apps/reachcast/cmd_stream.cpp)
 set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
 target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
 target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)

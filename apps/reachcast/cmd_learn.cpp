@@ -6,6 +6,7 @@
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/pipeline.hpp"
+#include "reachcast/prediction/online.hpp"
 
 namespace reachcast::cli {
 
@@ -14,6 +15,7 @@ void add_learn(CLI::App& app) {
       "learn", "Learn feature weights from recorded reaches (Goalset-PIIRL sampling + IOC)");
   struct Args {
     std::string recordings, partners, scene, limits, output;
+    bool online = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--recordings", args->recordings,
@@ -26,6 +28,9 @@ void add_learn(CLI::App& app) {
   cmd->add_option("--limits", args->limits,
                   "Joint-limits JSON (default: derived from the --recordings folder)");
   cmd->add_option("-o,--output", args->output, "Output weights JSON")->required();
+  cmd->add_flag("--online", args->online,
+                "Also store the online model (candidate goals, duration model, temperature) for "
+                "`reachcast stream`");
   auto options = add_options<LearnOptions>(cmd);
   cmd->callback([args, options] {
     check_output_file(args->output);  // before the learning, not after
@@ -39,6 +44,13 @@ void add_learn(CLI::App& app) {
     for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
     FeatureWeights weights = result.weights;
     weights.info["command"] = "\"learn\"";
+    if (args->online) {
+      OnlineOptions online;
+      online.threads = o.threads;
+      store_online_model(
+          fit_online_model(model, training.pairs, &scene, weights, training.limits, online),
+          &weights);
+    }
     save_weights(weights, args->output);
     std::cout << result.brief_report() << "\nweights written to " << args->output << "\n";
     if (!result.usable()) {

@@ -34,6 +34,7 @@ void add_recovery(CLI::App& app);
 void add_experiment(CLI::App& app);
 void add_options_command(CLI::App& app);
 void add_view(CLI::App& app);
+void add_stream(CLI::App& app);
 
 /// Accepts a finite number > 0 (CLI::PositiveNumber prints the largest double in its message).
 inline const CLI::Validator kPositive(

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   reachcast::cli::add_experiment(app);
   reachcast::cli::add_options_command(app);
   reachcast::cli::add_view(app);
+  reachcast::cli::add_stream(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
