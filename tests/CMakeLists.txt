@@ -64,6 +64,7 @@ reachcast_test(learning/sampler_test)
 reachcast_test(learning/learn_test)
 # apps
 reachcast_test(apps/cli_test)
+reachcast_test(apps/stream_test)
 # The bad-input table: one test per kind, through the real binary.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
@@ -88,6 +89,7 @@ reachcast_test(prediction/online_test)
 reachcast_test(experiments/selection_test)
 reachcast_test(experiments/experiment_test)
 reachcast_test(experiments/recovery_test)
+reachcast_test(experiments/online_experiment_test)
 add_test(NAME Experiment.ShardedRunMergesToTheUnshardedRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiments/shard_test.sh
     $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data)

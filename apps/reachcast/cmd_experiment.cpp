@@ -6,6 +6,7 @@
 #include "option_args.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/experiments/experiment.hpp"
+#include "reachcast/experiments/online.hpp"
 
 namespace reachcast::cli {
 namespace {
@@ -93,6 +94,46 @@ void add_experiment(CLI::App& app) {
     print(merge_experiment(merge_args->parts, model, merge_args->output, merge_args->force,
                            [](const std::string& line) { std::cerr << line << std::endl; }),
           merge_args->output);
+  });
+
+  auto* onl = cmd->add_subcommand(
+      "online",
+      "Replay each test motion frame by frame; score goal inference and the predicted remainder "
+      "at observed fractions 0.1 ... 0.9 (OUT/online.csv, OUT/report.md)");
+  struct OnlineArgs {
+    std::string train, test, scene, output;
+    OnlineExperimentOptions options;
+  };
+  auto onl_args = std::make_shared<OnlineArgs>();
+  onl->add_option("--train", onl_args->train, "Training folder (human_one/, human_two/)")
+      ->required();
+  onl->add_option("--test", onl_args->test,
+                  "Test folder (human_one/, human_two/ optional: partner-free without it)")
+      ->required();
+  onl->add_option("--scene", onl_args->scene, "Scene JSON (candidate goals, GMM-GMR's classes)");
+  onl->add_option("-o,--output", onl_args->output, "Output folder")->required();
+  onl->add_option("--runs", onl_args->options.runs, "Runs of ioc per test motion")
+      ->capture_default_str();
+  onl->add_option("--seed", onl_args->options.seed, "Seed")->check(kSeed)->capture_default_str();
+  onl->add_option("--threads", onl_args->options.threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  onl->add_option("--weights", onl_args->options.weights,
+                  "Weights file to use instead of learning (its online model if it has one)");
+  onl->add_option("--methods", onl_args->options.methods, "Methods: ioc, min-jerk, gmm-gmr")
+      ->delimiter(',');
+  onl->add_option("--iterations", onl_args->options.online.iterations,
+                  "STOMP iterations of each warm-started ioc plan")
+      ->capture_default_str();
+  onl->add_flag("--force", onl_args->options.force, "Overwrite an existing output folder");
+  onl->callback([onl_args] {
+    OnlineExperimentOptions o = onl_args->options;
+    o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
+    const HumanModel model = HumanModel::load_default();
+    const OnlineExperimentResult r = run_online_experiment(
+        onl_args->train, onl_args->test, onl_args->scene, model, o, onl_args->output);
+    std::cout << "online: " << r.rows.size() << " rows in " << r.seconds << " s -> "
+              << onl_args->output << "/online.csv, " << onl_args->output << "/report.md\n";
+    for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   });
 
   auto* itf = cmd->add_subcommand(

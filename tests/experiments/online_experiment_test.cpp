@@ -1,0 +1,97 @@
+// The online protocol end to end on a few recordings: online.csv has the documented header, one
+// row per method, goal source, motion, run and observed fraction, oracle rows know the goal, and
+// the probabilities are probabilities.
+#include "reachcast/experiments/online.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "reachcast/features/feature_set.hpp"
+#include "reachcast/features/weights.hpp"
+#include "support/data.hpp"
+
+namespace reachcast {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A folder of `count` pairs from `first` on (symbolic links to the shared recordings).
+fs::path pair_folder(const fs::path& root, const std::string& name, size_t first, size_t count) {
+  const fs::path dir = root / name;
+  for (const char* person : {"human_one", "human_two"}) {
+    fs::create_directories(dir / person);
+    const auto files = testing::csv_files(testing::tro_training() / person);
+    for (size_t i = first; i < first + count; ++i) {
+      fs::create_symlink(files[i], dir / person / files[i].filename());
+    }
+  }
+  return dir;
+}
+
+TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
+  const fs::path root =
+      fs::temp_directory_path() / ("reachcast_online_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const fs::path train = pair_folder(root, "train", 0, 8);
+  const fs::path test = pair_folder(root, "test", 40, 2);
+  const FeatureSet set;
+  Vector w = Vector::Zero(set.size());
+  w[set.index("smoothness/task_length")] = 1.0;
+  save_weights(FeatureWeights::from_vector(set, w), (root / "w.json").string());
+
+  const HumanModel model = HumanModel::load_default();
+  OnlineExperimentOptions o;
+  o.runs = 2;
+  o.threads = 2;
+  o.weights = (root / "w.json").string();
+  o.fractions = {0.3, 0.7};
+  o.methods = {"ioc", "min-jerk", "gmm-gmr"};
+  o.online.num_waypoints = 20;
+  o.online.first_iterations = 5;
+  o.online.iterations = 2;
+  const std::string out = (root / "out").string();
+  const OnlineExperimentResult r = run_online_experiment(
+      train.string(), test.string(), (testing::shared_data() / "tro2016" / "scene.json").string(),
+      model, o, out);
+  // ioc: 2 motions × 2 runs × 2 fractions × 2 goal sources; the others once per motion.
+  EXPECT_EQ(r.rows.size(), size_t(16 + 8 + 8));
+  std::ifstream in(fs::path(out) / "online.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "method,goal_source,motion,run,observed,goal_correct,goal_probability,arrival_error_s,"
+            "frames_remainder,dtw_task_remainder,dtw_joints_remainder,latency_ms");
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) lines++;
+  EXPECT_EQ(lines, int(r.rows.size()));
+  std::set<std::string> methods;
+  for (const auto& row : r.rows) {
+    methods.insert(row.method);
+    EXPECT_GE(row.goal_probability, 0.0);
+    EXPECT_LE(row.goal_probability, 1.0);
+    EXPECT_GT(row.frames_remainder, 0);
+    // GMM-GMR has no mean motion for a goal class absent from the training pairs (NaN).
+    if (row.method != "gmm-gmr") {
+      EXPECT_TRUE(std::isfinite(row.dtw_task_remainder)) << row.method << " " << row.motion;
+      EXPECT_TRUE(std::isfinite(row.dtw_joints_remainder)) << row.method << " " << row.motion;
+    }
+    if (row.goal_source == "oracle") {
+      EXPECT_EQ(row.goal_correct, 1);
+      // The true remaining duration: the predicted end is the recorded one.
+      EXPECT_NEAR(row.arrival_error_s, 0.0, 0.03) << row.method;
+    }
+  }
+  EXPECT_EQ(methods.size(), 3u);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "report.md"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "weights.json"));
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace reachcast
