@@ -58,6 +58,7 @@ add_library(reachcast
   src/scene/scene.cpp
   src/scene/partner.cpp
   src/scene/clearance.cpp
+  src/scene/robot_partner.cpp
   # features
   src/features/term.cpp
   src/features/feature_set.cpp
@@ -186,7 +187,8 @@ install(TARGETS reachcast EXPORT reachcastTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS reachcast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/reachcast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES models/human23.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/reachcast/models)
+install(FILES models/human23.urdf models/pr2_like.urdf models/pr2_like_map.json
+              models/pr2_like_tro2016_scenario.json DESTINATION ${CMAKE_INSTALL_DATADIR}/reachcast/models)
 install(EXPORT reachcastTargets NAMESPACE reachcast::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/reachcast)
 configure_package_config_file(cmake/reachcastConfig.cmake.in

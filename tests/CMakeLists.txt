@@ -28,6 +28,7 @@ reachcast_test(scene/scene_test)
 reachcast_test(scene/scene_data_test)
 reachcast_test(scene/partner_test)
 reachcast_test(scene/clearance_test)
+reachcast_test(scene/robot_partner_test)
 # io
 reachcast_test(io/recording_test)
 reachcast_test(io/joint_limits_test)
