@@ -112,6 +112,7 @@ add_library(reachcast
   src/experiments/selection.cpp
   src/experiments/svg.cpp
   src/experiments/viewer_page.cpp
+  src/experiments/human_robot.cpp
 )
 add_library(reachcast::reachcast ALIAS reachcast)
 target_compile_features(reachcast PUBLIC cxx_std_20)

@@ -88,6 +88,7 @@ reachcast_test(prediction/predictor_contract_test)
 reachcast_test(experiments/selection_test)
 reachcast_test(experiments/experiment_test)
 reachcast_test(experiments/recovery_test)
+reachcast_test(experiments/human_robot_test)
 add_test(NAME Experiment.ShardedRunMergesToTheUnshardedRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiments/shard_test.sh
     $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data)

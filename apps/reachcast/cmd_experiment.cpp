@@ -1,4 +1,5 @@
 // experiment: the paper's evaluation protocols (generalization, leave-one-out, interference).
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -6,6 +7,7 @@
 #include "option_args.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/experiments/experiment.hpp"
+#include "reachcast/experiments/human_robot.hpp"
 
 namespace reachcast::cli {
 namespace {
@@ -93,6 +95,41 @@ void add_experiment(CLI::App& app) {
     print(merge_experiment(merge_args->parts, model, merge_args->output, merge_args->force,
                            [](const std::string& line) { std::cerr << line << std::endl; }),
           merge_args->output);
+  });
+
+  auto* hr = cmd->add_subcommand(
+      "human-robot",
+      "Predict every test motion with a robot as the partner (default: the shipped PR2-like robot "
+      "and scenario), with and without re-planning and without the robot");
+  struct RobotArgs {
+    std::string train, test, robot, map, scenario, trajectory;
+  };
+  auto hr_args = std::make_shared<RobotArgs>();
+  hr->add_option("--train", hr_args->train, "Training folder (human_one/, human_two/)")->required();
+  hr->add_option("--test", hr_args->test, "Test folder (human_one/; partners are not used)")
+      ->required();
+  hr->add_option("--robot", hr_args->robot, "Robot URDF (default: models/pr2_like.urdf)");
+  hr->add_option("--robot-map", hr_args->map,
+                 "Mapping JSON of the distance points (default: models/pr2_like_map.json)");
+  auto* hr_scenario =
+      hr->add_option("--scenario", hr_args->scenario,
+                     "Robot scenario JSON (default: models/pr2_like_tro2016_scenario.json)");
+  hr->add_option("--robot-trajectory", hr_args->trajectory,
+                 "Robot joint trajectory CSV instead of a scenario")
+      ->excludes(hr_scenario);
+  auto hr_common = add_common(hr);
+  hr->callback([hr_common, hr_args] {
+    const ExperimentOptions o = hr_common->build();
+    const RobotSetup setup =
+        load_robot_setup(hr_args->robot, hr_args->map, hr_args->trajectory, hr_args->scenario);
+    const HumanModel model = HumanModel::load_default();
+    const HumanRobotResult r = run_human_robot(hr_args->train, hr_args->test, hr_common->scene,
+                                               setup, model, o, hr_common->output);
+    std::cout << "human-robot: " << r.rows.size() << " rows (" << r.failed_rows << " not ok) in "
+              << r.seconds << " s; robot within 0.15 m of the palm line on "
+              << std::lround(100 * r.occlusion_fraction) << " % of the motions -> "
+              << hr_common->output << "/scores.csv, " << hr_common->output << "/report.md\n";
+    for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   });
 
   auto* itf = cmd->add_subcommand(

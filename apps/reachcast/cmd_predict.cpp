@@ -6,6 +6,7 @@
 #include "option_args.hpp"
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/experiments/human_robot.hpp"
 #include "reachcast/io/recording.hpp"
 #include "reachcast/pipeline.hpp"
 #include "reachcast/prediction/registry.hpp"
@@ -18,11 +19,27 @@ void add_predict(CLI::App& app) {
       "Predict a recorded reach from its first frame to its final palm position over its duration");
   struct Args {
     std::string recording, partner, scene, preset, weights, limits, training, output;
+    std::string robot, robot_map, robot_trajectory, robot_scenario;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--recording", args->recording, "Active person's recording (50-column CSV)")
       ->required();
-  cmd->add_option("--partner", args->partner, "Partner's recording of the same window");
+  auto* partner =
+      cmd->add_option("--partner", args->partner, "Partner's recording of the same window");
+  auto* robot =
+      cmd->add_option("--partner-robot", args->robot,
+                      "A robot as the partner instead: its URDF (e.g. models/pr2_like.urdf)");
+  robot->excludes(partner);
+  cmd->add_option("--partner-map", args->robot_map,
+                  "With --partner-robot: JSON mapping the distance points to robot links")
+      ->needs(robot);
+  auto* trajectory = cmd->add_option("--partner-trajectory", args->robot_trajectory,
+                                     "With --partner-robot: joint trajectory CSV (time, joints)");
+  auto* scenario =
+      cmd->add_option("--partner-scenario", args->robot_scenario,
+                      "With --partner-robot: scenario JSON of straight-line end-effector moves");
+  trajectory->needs(robot)->excludes(scenario);
+  scenario->needs(robot);
   cmd->add_option("--scene", args->scene, "Scene JSON (obstacles)");
   auto* preset = cmd->add_option("--preset", args->preset,
                                  "Hand-tuned cost: aggressive or conservative (= --method)");
@@ -43,6 +60,19 @@ void add_predict(CLI::App& app) {
                 "predict: ", o.method,
                 " needs learned weights: give --weights W.json (reachcast learn), or "
                 "--preset aggressive|conservative or another --method");
+    const bool with_robot = !args->robot.empty();
+    check_input(
+        !with_robot || !args->robot_map.empty(),
+        "predict: --partner-robot needs --partner-map M.json (e.g. models/pr2_like_map.json)");
+    check_input(!with_robot || !args->robot_trajectory.empty() || !args->robot_scenario.empty(),
+                "predict: --partner-robot needs its motion: --partner-trajectory T.csv or "
+                "--partner-scenario SC.json");
+    RobotSetup robot_setup;
+    if (with_robot) {
+      robot_setup = load_robot_setup(args->robot, args->robot_map, args->robot_trajectory,
+                                     args->robot_scenario);
+      for (const auto& w : robot_setup.warnings) std::cerr << "warning: " << w << "\n";
+    }
     const HumanModel model = HumanModel::load_default();
     PredictInputs inputs;
     if (!args->weights.empty()) {
@@ -60,8 +90,9 @@ void add_predict(CLI::App& app) {
     if (!args->partner.empty()) partner = read_configuration_csv(args->partner);
     Scene scene;
     if (!args->scene.empty()) scene = Scene::load(args->scene);
-    const RecordedReach reach =
+    RecordedReach reach =
         recorded_reach(model, active, args->partner.empty() ? nullptr : &partner, &scene, limits);
+    if (with_robot) reach.request.partner = robot_setup.partner();
     const Prediction result = predict(model, reach.request, o, inputs);
     write_configuration_csv(args->output, result.trajectory);
     std::printf(

@@ -202,8 +202,33 @@ class Files:
             return self.limits("limits_far.json", "PelvisTransX", '{"lower": -1e308, "upper": 1}')
         if what == "limits_overflow":
             return self.limits("limits_overflow.json", "PelvisTransX", '{"lower": 1e999, "upper": 1}')
+        if what.startswith("robot_"):
+            return self.robot(what)
         if what == "limits_missing":
             return self.limits("limits_missing.json", "rWristY", None)
+        raise KeyError("no input named " + what)
+
+    def robot(self, what):
+        if what == "robot_map_bad_link":
+            return self.write("map.json", '{"pelvis": {"link": "torso_lift_link"}, '
+                              '"shoulder": {"link": "r_shoulder_lift_link"}, '
+                              '"elbow": {"link": "r_elbow_flex_link"}, "wrist": {"link": "no_such_link"}}')
+        if what == "robot_bare_urdf":
+            return self.write("bare.urdf", '<robot name="bare"><link name="a"/><link name="b"/>'
+                              '<joint name="j" type="continuous"><parent link="a"/><child link="b"/>'
+                              '<axis xyz="0 0 1"/></joint></robot>')
+        if what == "robot_dae_urdf":
+            return self.write("dae.urdf", '<robot name="dae"><link name="a"><collision><geometry>'
+                              '<mesh filename="body.dae"/></geometry></collision></link></robot>')
+        if what == "robot_bad_trajectory":
+            return self.write("robot.csv", "time,torso_lift_joint,elbow\n0,0.1,0.2\n")
+        if what == "robot_far_scenario":
+            with open(os.path.join(self.source, "models", "pr2_like_tro2016_scenario.json")) as f:
+                text = f.read()
+            import json
+            doc = json.loads(text)
+            doc["points"].insert(1, [5, 5, 1])
+            return self.write("far_scenario.json", json.dumps(doc))
         raise KeyError("no input named " + what)
 
     def limits(self, name, dof, replacement):
@@ -230,6 +255,7 @@ def main():
         out = files.write("out.csv", SENTINEL)
         values = {"rec": files.rec, "partner": files.partner, "scene": files.scene,
                   "training": files.training, "embedded": os.path.join(source, "data", "tro2016"),
+                  "models": os.path.join(source, "models"),
                   "W": work, "out": out}
         text = command
         while "{make:" in text:
