@@ -557,6 +557,9 @@ void RobotIkOptions::validate() const {
                ". Violated constraint: max_iterations >= 1");
   check_option(std::isfinite(max_step) && max_step > 0, "RobotIkOptions::max_step = ", max_step,
                ". Violated constraint: max_step > 0");
+  check_option(std::isfinite(posture_gain) && posture_gain >= 0 && posture_gain <= 1,
+               "RobotIkOptions::posture_gain = ", posture_gain,
+               ". Violated constraint: 0 <= posture_gain <= 1");
 }
 
 namespace {
@@ -579,7 +582,14 @@ double solve_ik(const RobotModel& robot,
     if (error <= o.tolerance || it == o.max_iterations) break;
     const Matrix j = robot.point_jacobian(*poses, *q, ee.link, ee.offset);
     const Eigen::Matrix3d a = j * j.transpose() + l2 * Eigen::Matrix3d::Identity();
-    Vector dq = j.transpose() * a.ldlt().solve(e);
+    const Matrix pseudo_inverse = j.transpose() * a.ldlt().solve(Eigen::Matrix3d::Identity());
+    // Damped least squares for the point, and in the null space of J a pull towards the
+    // scenario's seed posture, so that the arm stays in the posture the scenario chose.
+    // The pull stops half way through the iterations: the damped projector is not exact, and
+    // the last iterations converge on the point alone.
+    const double gain = 2 * it < o.max_iterations ? o.posture_gain : 0.0;
+    const Vector pull = gain * (s.seed - *q);
+    Vector dq = pseudo_inverse * e + pull - pseudo_inverse * (j * pull);
     const double largest = dq.cwiseAbs().maxCoeff();
     if (largest > o.max_step) dq *= o.max_step / largest;
     *q = (*q + dq).cwiseMax(robot.lower()).cwiseMin(robot.upper());

@@ -153,6 +153,9 @@ struct RobotIkOptions {
   double tolerance = 1e-4;   ///< m, accepted position error
   int max_iterations = 300;  ///< per target
   double max_step = 0.2;     ///< rad or m, largest joint change per iteration
+  /// Fraction of the way back to the scenario's seed posture per iteration, in the null space of
+  /// the point's Jacobian (a secondary task that keeps the arm's posture; 0: none).
+  double posture_gain = 0.05;
 
   /// @throws OptionError naming the field.
   void validate() const;
