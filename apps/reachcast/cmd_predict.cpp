@@ -24,12 +24,12 @@ void add_predict(CLI::App& app) {
   auto args = std::make_shared<Args>();
   cmd->add_option("--recording", args->recording, "Active person's recording (50-column CSV)")
       ->required();
-  auto* partner =
+  auto* partner_option =
       cmd->add_option("--partner", args->partner, "Partner's recording of the same window");
   auto* robot =
       cmd->add_option("--partner-robot", args->robot,
                       "A robot as the partner instead: its URDF (e.g. models/pr2_like.urdf)");
-  robot->excludes(partner);
+  robot->excludes(partner_option);
   cmd->add_option("--partner-map", args->robot_map,
                   "With --partner-robot: JSON mapping the distance points to robot links")
       ->needs(robot);

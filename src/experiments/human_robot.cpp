@@ -138,12 +138,12 @@ std::string scores_csv(const std::vector<HumanRobotRow>& rows) {
 // Clearance over time of run 0 of every condition, one panel line per condition and motion.
 std::string clearance_svg(const std::vector<std::string>& conditions,
                           const std::vector<std::vector<Vector>>& series,
-                          double dt) {
+                          const std::vector<double>& dt) {
   double t1 = 0.1, c0 = 0.0, c1 = 0.1;
-  for (const auto& per_motion : series) {
-    for (const Vector& c : per_motion) {
+  for (std::size_t m = 0; m < series.size(); ++m) {
+    for (const Vector& c : series[m]) {
       if (c.size() == 0) continue;
-      t1 = std::max(t1, double(c.size() - 1) * dt);
+      t1 = std::max(t1, double(c.size() - 1) * dt[m]);
       c0 = std::min(c0, c.minCoeff());
       c1 = std::max(c1, std::min(c.maxCoeff(), 1.0));
     }
@@ -156,11 +156,11 @@ std::string clearance_svg(const std::vector<std::string>& conditions,
   axes.draw(&doc, "time since the reach's start (s)", "clearance (m)");
   doc.line(axes.px(0.0), axes.py(0.0), axes.px(t1), axes.py(0.0), "#888", 1.0, "4 3");
   for (std::size_t c = 0; c < conditions.size(); ++c) {
-    for (const auto& per_motion : series) {
-      const Vector& v = per_motion[c];
+    for (std::size_t m = 0; m < series.size(); ++m) {
+      const Vector& v = series[m][c];
       std::vector<double> x, y;
       for (Index i = 0; i < v.size(); ++i) {
-        x.push_back(axes.px(double(i) * dt));
+        x.push_back(axes.px(double(i) * dt[m]));
         y.push_back(axes.py(std::min(v[i], c1)));
       }
       doc.polyline(x, y, palette_colour(int(c)), 1.2, 0.6);
@@ -367,7 +367,8 @@ HumanRobotResult run_human_robot(const std::string& train_dir,
   fs::create_directories(out / "plots");
   std::vector<std::string> names;
   for (const auto& c : conditions) names.push_back(c.folder());
-  const double dt = reaches.empty() ? 0.01 : reaches[0].request.dt();
+  std::vector<double> dt;
+  for (const Reach& r : reaches) dt.push_back(r.request.dt());
   write_file_atomically((out / "plots" / "clearance.svg").string(),
                         clearance_svg(names, clearance, dt));
   std::vector<std::string> plots = {"plots/clearance.svg"};
