@@ -48,7 +48,6 @@ PredictOptions quick(bool replan) {
   o.replan = replan;
   o.seed = 3;
   o.stomp.num_threads = 1;
-  o.replan_options.replan_iterations = 20;
   return o;
 }
 
@@ -110,23 +109,23 @@ TEST(HumanRobot, ARobotOnTheStraightPathIsAvoided) {
   EXPECT_GT(clearance.minCoeff(), 0.0);
 }
 
-// Re-planning against the shipped robot moving through the workspace (the default scenario):
-// the arm keeps a positive clearance on every waypoint, and the single plan does not see the
-// robot's later positions.
+// Re-planning against the shipped robot moving through the workspace (the default scenario), on
+// a reach whose single plan, which sees the robot only where it starts, runs into it: the
+// re-planned arm keeps a positive clearance on every waypoint.
 TEST(HumanRobot, ReplanningKeepsClearFromTheMovingRobot) {
   const RobotSetup setup = load_robot_setup("", "", "", "");
-  for (int index : {10}) {
-    SCOPED_TRACE(index);
-    const RecordedReach reach =
-        recorded_reach(model(), recording(index), nullptr, nullptr, limits());
-    PredictionRequest request = reach.request;
-    request.partner = setup.partner();
-    const Prediction replanned = predict(model(), request, quick(true));
-    ASSERT_TRUE(replanned.usable()) << replanned.brief_report();
-    EXPECT_GT(replanned.plans, 1);
-    const Vector clearance = clearance_over_time(model(), replanned.trajectory, *request.partner);
-    EXPECT_GT(clearance.minCoeff(), 0.0);
-  }
+  const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
+  const RecordedReach reach = recorded_reach(model(), recording(55), nullptr, &scene, limits());
+  PredictionRequest request = reach.request;
+  request.partner = setup.partner();
+  const Prediction single = predict(model(), request, quick(false));
+  const Vector single_clearance = clearance_over_time(model(), single.trajectory, *request.partner);
+  ASSERT_LT(single_clearance.minCoeff(), 0.02) << "the test needs a reach the robot runs into";
+  const Prediction replanned = predict(model(), request, quick(true));
+  ASSERT_TRUE(replanned.usable()) << replanned.brief_report();
+  EXPECT_GT(replanned.plans, 1);
+  const Vector clearance = clearance_over_time(model(), replanned.trajectory, *request.partner);
+  EXPECT_GT(clearance.minCoeff(), 0.0);
 }
 
 TEST(HumanRobot, ExperimentWritesScoresAndPlots) {
