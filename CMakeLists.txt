@@ -59,6 +59,7 @@ add_library(reachcast
   src/scene/scene.cpp
   src/scene/partner.cpp
   src/scene/clearance.cpp
+  src/scene/robot_partner.cpp
   # features
   src/features/term.cpp
   src/features/feature_set.cpp
@@ -115,6 +116,7 @@ add_library(reachcast
   src/experiments/svg.cpp
   src/experiments/viewer_page.cpp
   src/experiments/online_experiment.cpp
+  src/experiments/human_robot.cpp
 )
 add_library(reachcast::reachcast ALIAS reachcast)
 target_compile_features(reachcast PUBLIC cxx_std_20)
@@ -210,7 +212,8 @@ install(TARGETS reachcast EXPORT reachcastTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS reachcast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/reachcast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES models/human23.urdf models/tro2016_limits.json
+install(FILES models/human23.urdf models/tro2016_limits.json models/pr2_like.urdf
+              models/pr2_like_map.json models/pr2_like_tro2016_scenario.json
   DESTINATION ${CMAKE_INSTALL_DATADIR}/reachcast/models)
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/reachcast/data)
 install(EXPORT reachcastTargets NAMESPACE reachcast::

@@ -29,6 +29,7 @@ reachcast_test(scene/scene_test)
 reachcast_test(scene/scene_data_test)
 reachcast_test(scene/partner_test)
 reachcast_test(scene/clearance_test)
+reachcast_test(scene/robot_partner_test)
 # io
 reachcast_test(io/recording_test)
 reachcast_test(io/joint_limits_test)
@@ -91,6 +92,7 @@ reachcast_test(experiments/selection_test)
 reachcast_test(experiments/experiment_test)
 reachcast_test(experiments/recovery_test)
 reachcast_test(experiments/online_experiment_test)
+reachcast_test(experiments/human_robot_test)
 add_test(NAME Experiment.ShardedRunMergesToTheUnshardedRows
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiments/shard_test.sh
     $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data)
