@@ -295,7 +295,7 @@ TEST(OnlinePredictor, DeterministicForASeedWhateverTheThreadCount) {
   const OnlineSetup& s = setup();
   Recording shorter = s.test.active;
   const Index frames = std::min<Index>(shorter.num_frames(), 45);
-  shorter.positions = shorter.positions.leftCols(frames);
+  shorter.positions = shorter.positions.leftCols(frames).eval();  // no aliasing
   shorter.time.resize(size_t(frames));
   OnlinePredictor one(s.model, s.weights, &s.scene, s.online, s.training.limits, s.options(1));
   OnlinePredictor two(s.model, s.weights, &s.scene, s.online, s.training.limits, s.options(2));

@@ -121,11 +121,12 @@ TEST(PredictorContract, EveryRegisteredPredictorKeepsIt) {
       PredictionRequest request = s.reach.request;
       if (predictor->observed_fraction() > 0) {
         // The whole-motion protocols grant the first observed_fraction of the recording.
-        request.observed.positions = request.observed.positions.leftCols(
-            std::max<Index>(2, Index(request.observed.num_frames() * 0.3)));
-        request.observed.times = request.observed.times.head(request.observed.positions.cols());
+        // eval(): a matrix assigned its own block must not be resized before it is read.
+        const Index kept = std::max<Index>(2, Index(request.observed.num_frames() * 0.3));
+        request.observed.positions = request.observed.positions.leftCols(kept).eval();
+        request.observed.times = request.observed.times.head(kept).eval();
         request.observed_partner.positions =
-            request.observed_partner.positions.leftCols(request.observed.positions.cols());
+            request.observed_partner.positions.leftCols(kept).eval();
         request.observed_partner.times = request.observed.times;
       }
       for (const auto& v : contract_violations(*predictor, s.model, request)) ADD_FAILURE() << v;
