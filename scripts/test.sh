@@ -21,7 +21,9 @@ for s in $stages; do
       stage "sanitizer build and suite"
       cmake --preset asan-ubsan >/dev/null
       cmake --build --preset asan-ubsan
-      ctest --preset asan-ubsan -j2 "$@"
+      # The sharded-run test repeats an end-to-end experiment three times: the release stage runs
+      # it; here Experiment.GeneralizationEndToEnd covers the same code once.
+      ctest --preset asan-ubsan -j2 -E '^Experiment\.ShardedRunMergesToTheUnshardedRows$' "$@"
       ;;
     fuzz)
       stage "fuzz build and harnesses"
