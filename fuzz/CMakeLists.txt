@@ -11,8 +11,11 @@ set(REACHCAST_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
 add_library(reachcast_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/src/core/atomic_file.cpp
   ${PROJECT_SOURCE_DIR}/src/core/input.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/motion.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/options.cpp
   ${PROJECT_SOURCE_DIR}/src/core/parallel.cpp
   ${PROJECT_SOURCE_DIR}/src/core/random.cpp
+  ${PROJECT_SOURCE_DIR}/src/core/trajectory.cpp
   ${PROJECT_SOURCE_DIR}/src/model/human_model.cpp
   ${PROJECT_SOURCE_DIR}/src/model/kinematics.cpp
   ${PROJECT_SOURCE_DIR}/src/model/joint_limits.cpp
@@ -21,7 +24,15 @@ add_library(reachcast_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/src/io/joint_centres.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/geometry.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/scene.cpp
+  ${PROJECT_SOURCE_DIR}/src/scene/clearance.cpp
+  ${PROJECT_SOURCE_DIR}/src/scene/partner.cpp
   ${PROJECT_SOURCE_DIR}/src/features/feature_set.cpp
+  ${PROJECT_SOURCE_DIR}/src/features/registry.cpp
+  ${PROJECT_SOURCE_DIR}/src/features/term.cpp
+  ${PROJECT_SOURCE_DIR}/src/features/smoothness.cpp
+  ${PROJECT_SOURCE_DIR}/src/features/distance.cpp
+  ${PROJECT_SOURCE_DIR}/src/features/posture.cpp
+  ${PROJECT_SOURCE_DIR}/src/features/obstacle.cpp
   ${PROJECT_SOURCE_DIR}/src/features/normalization.cpp
   ${PROJECT_SOURCE_DIR}/src/features/weights.cpp)
 target_compile_features(reachcast_fuzz_readers PUBLIC cxx_std_20)
@@ -34,7 +45,8 @@ target_link_libraries(reachcast_fuzz_readers
   PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
 target_compile_definitions(reachcast_fuzz_readers PRIVATE
   REACHCAST_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
-  REACHCAST_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models")
+  REACHCAST_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models"
+  REACHCAST_SHARE_FROM_BIN="${REACHCAST_SHARE_FROM_BIN}")
 
 foreach(name recording joint_centres scene weights limits)
   add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
