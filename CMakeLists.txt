@@ -133,10 +133,11 @@ target_link_libraries(reachcast
 # install moved elsewhere or made with `cmake --install --prefix` finds them.
 file(RELATIVE_PATH REACHCAST_SHARE_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
   ${CMAKE_INSTALL_FULL_DATADIR}/reachcast)
-target_compile_definitions(reachcast PRIVATE
-  REACHCAST_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
-  REACHCAST_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models"
-  REACHCAST_SHARE_FROM_BIN="${REACHCAST_SHARE_FROM_BIN}")
+# Only the two files that look for installed files get the paths, so every other object file is
+# the same in any checkout (ccache shares it between worktrees).
+set_source_files_properties(src/model/human_model.cpp src/scene/robot_partner.cpp
+  PROPERTIES COMPILE_DEFINITIONS
+  "REACHCAST_SOURCE_MODEL_DIR=\"${PROJECT_SOURCE_DIR}/models\";REACHCAST_INSTALL_MODEL_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models\";REACHCAST_SHARE_FROM_BIN=\"${REACHCAST_SHARE_FROM_BIN}\"")
 find_package(Threads REQUIRED)
 target_link_libraries(reachcast PUBLIC Threads::Threads)
 if(REACHCAST_BUILD_PYTHON)
@@ -187,8 +188,8 @@ add_executable(reachcast_cli
 set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
 target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
 target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)
-target_compile_definitions(reachcast_cli PRIVATE
-  REACHCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(apps/reachcast/cmd_recordings.cpp
+  PROPERTIES COMPILE_DEFINITIONS "REACHCAST_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 if(REACHCAST_BUILD_TESTS)
   enable_testing()
