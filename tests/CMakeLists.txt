@@ -57,6 +57,7 @@ reachcast_test(planning/goal_set_projection_test)
 reachcast_test(planning/ik_test)
 reachcast_test(planning/stomp_test)
 reachcast_test(planning/replanner_test)
+reachcast_test(planning/feature_cost_test)
 # learning
 reachcast_test(learning/demonstration_test)
 reachcast_test(learning/objective_test)

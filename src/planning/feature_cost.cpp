@@ -26,11 +26,20 @@ FeatureCostWorkspace* feature_workspace(CostWorkspace* workspace) {
 FeatureCost::FeatureCost(const FeatureSet& features,
                          FeatureContext context,
                          Vector weights,
-                         FeatureCostOptions options)
+                         FeatureCostOptions options,
+                         std::vector<PartnerState> forecast)
     : features_(&features),
+      forecast_(std::move(forecast)),
       context_(std::move(context)),
       weights_(std::move(weights)),
       options_(options) {
+  if (!forecast_.empty()) {
+    context_.partner.reset();
+    context_.partner_forecast = forecast_;
+  }
+  probe_context_ = context_;
+  probe_context_.partner_forecast = {};
+  if (!forecast_.empty()) probe_context_.partner = forecast_.front();
   check_argument(context_.model != nullptr, "FeatureCost: FeatureContext::model is not set");
   check_argument(weights_.size() == features.size(), "FeatureCost: ", weights_.size(),
                  " weights for ", features.size(), " features");
@@ -78,7 +87,8 @@ bool FeatureCost::in_collision(const Configuration& q, CostWorkspace* workspace)
   ws->probe.positions.col(1) = q;
   ws->probe.dt = 1e3;
   Vector per_waypoint(2);
-  features_->evaluate_weighted(ws->probe, context_, weights_, &ws->features, per_waypoint, ws->phi);
+  features_->evaluate_weighted(ws->probe, probe_context_, weights_, &ws->features, per_waypoint,
+                               ws->phi);
   return ws->features.in_collision;
 }
 
@@ -102,7 +112,16 @@ FeatureContext FeatureCostFactory::feature_context(const PlanContext& plan) cons
 }
 
 std::unique_ptr<TrajectoryCost> FeatureCostFactory::make(const PlanContext& plan) const {
-  return std::make_unique<FeatureCost>(*features_, feature_context(plan), weights_, options_);
+  std::vector<PartnerState> forecast;
+  if (plan.partner && plan.partner->future_known() && plan.num_waypoints > 1) {
+    const int n = plan.num_waypoints;
+    forecast.reserve(std::size_t(n));
+    for (int i = 0; i < n; ++i) {
+      forecast.push_back(plan.partner->state_at(plan.time + plan.duration * i / double(n - 1)));
+    }
+  }
+  return std::make_unique<FeatureCost>(*features_, feature_context(plan), weights_, options_,
+                                       std::move(forecast));
 }
 
 }  // namespace reachcast

@@ -141,6 +141,7 @@ ReplanResult predict_motion(const GoalSetStomp& stomp,
     plan.partner = request.partner;
     plan.time = t;
     plan.duration = remaining;
+    plan.num_waypoints = n;
     plan.history = history_before(executed, request.start, request.history, t,
                                   remaining / double(n - 1), options.history);
     const std::unique_ptr<TrajectoryCost> plan_cost = costs.make(plan);

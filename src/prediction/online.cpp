@@ -47,42 +47,6 @@ Column backward_velocity(const std::vector<double>& times, const std::vector<Col
   return (frames.back() - sample_frames(times, frames, t0)) / (t - t0);
 }
 
-// A feature cost facing a partner forecast (one state per waypoint) that it owns.
-class ForecastCost : public TrajectoryCost {
- public:
-  ForecastCost(const FeatureCostFactory& factory,
-               const PlanContext& plan,
-               std::vector<PartnerState> states)
-      : states_(std::move(states)),
-        cost_(factory.features(), context(factory, plan), factory.weights(), factory.options()) {}
-  ForecastCost(const ForecastCost&) = delete;
-  ForecastCost& operator=(const ForecastCost&) = delete;
-
-  std::unique_ptr<CostWorkspace> make_workspace(int n) const override {
-    return cost_.make_workspace(n);
-  }
-  double evaluate(const Trajectory& trajectory,
-                  CostWorkspace* workspace,
-                  Eigen::Ref<Vector> per_waypoint) const override {
-    return cost_.evaluate(trajectory, workspace, per_waypoint);
-  }
-  bool in_collision(const Configuration& q, CostWorkspace* workspace) const override {
-    return cost_.in_collision(q, workspace);
-  }
-
- private:
-  FeatureContext context(const FeatureCostFactory& factory, const PlanContext& plan) const {
-    FeatureContext c = factory.feature_context(plan);
-    if (!states_.empty()) {
-      c.partner.reset();
-      c.partner_forecast = states_;
-    }
-    return c;
-  }
-  std::vector<PartnerState> states_;
-  FeatureCost cost_;
-};
-
 std::array<double, 3> vector3_json(const nlohmann::json& j, const std::string& where) {
   check_input(j.is_array() && j.size() == 3, where, ": expected 3 numbers [x, y, z] (m)");
   std::array<double, 3> v{};
@@ -611,7 +575,9 @@ OnlineUpdate OnlinePredictor::update(std::optional<double> remaining_override) {
             *model_, Configuration(partner_q + partner_v * tau * (1.0 - std::exp(-s / tau)))));
       }
     }
-    const ForecastCost cost(*impl_->costs, plan, std::move(forecast));
+    const FeatureCostFactory& costs = *impl_->costs;
+    const FeatureCost cost(costs.features(), costs.feature_context(plan), costs.weights(),
+                           costs.options(), std::move(forecast));
 
     // Warm start: the previous plan's rest re-timed to `remaining`, blended onto q; the first
     // plan starts from a quintic at the observed velocity to the IK solution of the goal.

@@ -1,6 +1,6 @@
 // The robot as the partner of predictions: a robot on the straight path of a reach changes the
-// prediction and the palm goes around it; with re-planning against the moving shipped robot the
-// predicted arm keeps a positive clearance; the experiment writes its table and plots.
+// prediction and the palm goes around it; facing the moving shipped robot, whose future is known,
+// the predicted arm keeps a positive clearance; the experiment writes its table and plots.
 
 #include "reachcast/experiments/human_robot.hpp"
 
@@ -109,23 +109,43 @@ TEST(HumanRobot, ARobotOnTheStraightPathIsAvoided) {
   EXPECT_GT(clearance.minCoeff(), 0.0);
 }
 
-// Re-planning against the shipped robot moving through the workspace (the default scenario), on
-// a reach whose single plan, which sees the robot only where it starts, runs into it: the
-// re-planned arm keeps a positive clearance on every waypoint.
-TEST(HumanRobot, ReplanningKeepsClearFromTheMovingRobot) {
+// A partner passed through with its future hidden: each plan holds it where it is at the plan's
+// start, as for a recorded human.
+class HeldPartner : public Partner {
+ public:
+  explicit HeldPartner(std::shared_ptr<const Partner> partner) : partner_(std::move(partner)) {}
+  PartnerState state_at(double t) const override { return partner_->state_at(t); }
+
+ private:
+  std::shared_ptr<const Partner> partner_;
+};
+
+// The shipped robot moving through the workspace (the default scenario), on a reach whose plan
+// runs into it when the plan holds the robot where it starts: with the robot's known future over
+// each plan, the single plan and the re-planned motion keep a positive clearance on every
+// waypoint.
+TEST(HumanRobot, TheRobotsKnownFutureKeepsThePlansClear) {
   const RobotSetup setup = load_robot_setup("", "", "", "");
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   const RecordedReach reach = recorded_reach(model(), recording(55), nullptr, &scene, limits());
+  const std::shared_ptr<const Partner> robot = setup.partner();
+  ASSERT_TRUE(robot->future_known());
   PredictionRequest request = reach.request;
-  request.partner = setup.partner();
-  const Prediction single = predict(model(), request, quick(false));
-  const Vector single_clearance = clearance_over_time(model(), single.trajectory, *request.partner);
-  ASSERT_LT(single_clearance.minCoeff(), 0.02) << "the test needs a reach the robot runs into";
-  const Prediction replanned = predict(model(), request, quick(true));
-  ASSERT_TRUE(replanned.usable()) << replanned.brief_report();
-  EXPECT_GT(replanned.plans, 1);
-  const Vector clearance = clearance_over_time(model(), replanned.trajectory, *request.partner);
-  EXPECT_GT(clearance.minCoeff(), 0.0);
+  request.partner = std::make_shared<HeldPartner>(robot);
+  const Prediction held = predict(model(), request, quick(false));
+  ASSERT_LT(clearance_over_time(model(), held.trajectory, *robot).minCoeff(), 0.02)
+      << "the test needs a reach that runs into the robot held where it starts";
+
+  request.partner = robot;
+  for (const bool replan : {false, true}) {
+    const Prediction p = predict(model(), request, quick(replan));
+    ASSERT_TRUE(p.usable()) << p.brief_report();
+    if (replan) {
+      EXPECT_GT(p.plans, 1);
+    }
+    EXPECT_GT(clearance_over_time(model(), p.trajectory, *robot).minCoeff(), 0.0)
+        << (replan ? "re-planned" : "single plan");
+  }
 }
 
 TEST(HumanRobot, ExperimentWritesScoresAndPlots) {

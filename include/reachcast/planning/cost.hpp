@@ -53,6 +53,9 @@ struct PlanContext {
   std::shared_ptr<const Partner> partner;
   double time = 0.0;      ///< s, the plan's start since the prediction's start
   double duration = 0.0;  ///< s, the plan's duration
+  /// Waypoints of the plan's trajectories, evenly spaced over `duration` (0 = not known: a
+  /// forecasting cost then holds the partner).
+  int num_waypoints = 0;
   /// kNumDof × H configurations executed before the plan's start, oldest first.
   Matrix history;
 };

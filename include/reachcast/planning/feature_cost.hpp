@@ -4,6 +4,7 @@
 /// optional squared-acceleration control cost for weight sets without smoothness terms.
 
 #include <memory>
+#include <vector>
 
 #include "reachcast/features/feature_set.hpp"
 #include "reachcast/planning/cost.hpp"
@@ -23,11 +24,18 @@ struct FeatureCostOptions {
 class FeatureCost : public TrajectoryCost {
  public:
   /// @param weights features.size() effective weights.
+  /// @param forecast the partner at each waypoint of the trajectories this cost will evaluate
+  ///   (empty: the context's partner, held); it replaces the context's partner, and its first
+  ///   state is the partner in_collision checks against.
   /// @throws std::invalid_argument for a wrong weight count or a context without model.
   FeatureCost(const FeatureSet& features,
               FeatureContext context,
               Vector weights,
-              FeatureCostOptions options = {});
+              FeatureCostOptions options = {},
+              std::vector<PartnerState> forecast = {});
+  // The context's forecast points into this object.
+  FeatureCost(const FeatureCost&) = delete;
+  FeatureCost& operator=(const FeatureCost&) = delete;
 
   const FeatureContext& context() const { return context_; }
   const Vector& weights() const { return weights_; }
@@ -42,13 +50,17 @@ class FeatureCost : public TrajectoryCost {
 
  private:
   const FeatureSet* features_;
+  std::vector<PartnerState> forecast_;
   FeatureContext context_;
+  FeatureContext probe_context_;  // in_collision's: the partner at the plan's start, held
   Vector weights_;
   FeatureCostOptions options_;
 };
 
-/// The feature cost of each plan: the partner held at its configuration at the plan's start, the
-/// plan's history and goal obstacle, the default contact rule.
+/// The feature cost of each plan: the partner at the plan's start, held over the plan (a recorded
+/// human, whose future the predictor does not know) or forecast at every waypoint from its known
+/// future (Partner::future_known, e.g. a robot following its own trajectory); the plan's history
+/// and goal obstacle, the default contact rule.
 class FeatureCostFactory : public CostFactory {
  public:
   /// @param weights features->size() effective weights.
@@ -60,7 +72,7 @@ class FeatureCostFactory : public CostFactory {
   const Vector& weights() const { return weights_; }
   const FeatureCostOptions& options() const { return options_; }
 
-  /// The FeatureContext of a plan (what make() gives its FeatureCost).
+  /// The FeatureContext of a plan, the partner held at the plan's start (make() adds the forecast).
   FeatureContext feature_context(const PlanContext& plan) const;
   std::unique_ptr<TrajectoryCost> make(const PlanContext& plan) const override;
 

@@ -39,6 +39,10 @@ class Partner {
   virtual ~Partner();
   /// The state at time t (s from the start of the prediction; clamped to what is known).
   virtual PartnerState state_at(double t) const = 0;
+  /// Whether state_at(t) beyond the present is what the partner will do, known in advance (a
+  /// robot following its own trajectory), so that a plan may use it over its horizon. A recorded
+  /// human's future is not known to a predictor: false.
+  virtual bool future_known() const { return false; }
 };
 
 /// A recorded human: its motion interpolated at t (sample_motion_at), forward kinematics and

@@ -184,6 +184,8 @@ class RobotPartner : public Partner {
                RobotTrajectory trajectory);
 
   PartnerState state_at(double t) const override;
+  /// The robot's trajectory is its own plan: known to whoever predicts around it.
+  bool future_known() const override { return true; }
   const RobotModel& robot() const { return *robot_; }
   const RobotTrajectory& trajectory() const { return trajectory_; }
   const PartnerMapping& mapping() const { return mapping_; }

@@ -1,0 +1,137 @@
+// The feature cost of a plan: a partner whose future is known is forecast at every waypoint of
+// the plan (and its cost is the feature set's with that forecast), a partner whose future is not
+// known is held at the plan's start; the start-collision probe faces the partner at the start.
+
+#include "reachcast/planning/feature_cost.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "reachcast/io/recording.hpp"
+#include "support/data.hpp"
+
+namespace reachcast {
+namespace {
+
+const HumanModel& model() {
+  static const HumanModel m = HumanModel::load_default();
+  return m;
+}
+
+const LoadedPair& pair() {
+  static const LoadedPair p = [] {
+    RecordingOptions options;
+    options.model = &model();
+    return load_pair(pair_folders((testing::tro_training() / "human_one").string(),
+                                  (testing::tro_training() / "human_two").string())
+                         .at(7),
+                     options);
+  }();
+  return p;
+}
+
+Motion as_motion(const Recording& r) {
+  Motion m;
+  m.name = r.path;
+  m.times = Eigen::Map<const Vector>(r.time.data(), Index(r.time.size()));
+  m.positions = r.positions;
+  return m;
+}
+
+// The recorded partner, declaring its future known (as a robot following its own plan does).
+class KnownFuturePartner : public RecordedHumanPartner {
+ public:
+  using RecordedHumanPartner::RecordedHumanPartner;
+  bool future_known() const override { return true; }
+};
+
+// The active person's recorded reach on n evenly spaced waypoints over [t0, t0 + duration].
+Trajectory active_reach(double t0, double duration, int n) {
+  const Motion active = as_motion(pair().active);
+  Trajectory t;
+  t.dt = duration / double(n - 1);
+  t.positions.resize(kNumDof, n);
+  for (int i = 0; i < n; ++i) t.positions.col(i) = sample_motion_at(active, t0 + t.dt * i);
+  return t;
+}
+
+struct PlanCost {
+  std::shared_ptr<const FeatureSet> features = std::make_shared<FeatureSet>();
+  // Effective weights as given (no obstacle override), so the independent sum below needs no
+  // knowledge of FeatureCostOptions.
+  FeatureCostFactory factory{features, Vector::Ones(features->size()),
+                             FeatureCostOptions{std::numeric_limits<double>::quiet_NaN(), 0.0}};
+  PlanContext plan;
+  PlanCost(std::shared_ptr<const Partner> partner, double t0, double duration, int n) {
+    plan.model = &model();
+    plan.partner = std::move(partner);
+    plan.time = t0;
+    plan.duration = duration;
+    plan.num_waypoints = n;
+  }
+  double cost(const Trajectory& t) const {
+    const auto c = factory.make(plan);
+    auto ws = c->make_workspace(int(t.num_waypoints()));
+    Vector per_waypoint(t.num_waypoints());
+    return c->evaluate(t, ws.get(), per_waypoint);
+  }
+  // The feature set's weighted total with the partner given per waypoint (or held if one state).
+  double direct(const Trajectory& t, const std::vector<PartnerState>& states) const {
+    FeatureContext context;
+    context.model = &model();
+    if (states.size() == 1) {
+      context.partner = states.front();
+    } else {
+      context.partner_forecast = states;
+    }
+    FeatureWorkspace ws = features->make_workspace(t.num_waypoints());
+    Vector per_waypoint(t.num_waypoints()), phi(features->size());
+    return features->evaluate_weighted(t, context, factory.weights(), &ws, per_waypoint, phi);
+  }
+};
+
+TEST(FeatureCostFactory, AKnownFutureIsForecastAtEveryWaypointAnUnknownOneIsHeld) {
+  const Motion partner_motion = as_motion(pair().partner);
+  // A plan over the middle of the recording: the partner's future is recorded throughout.
+  const double t0 = 0.2 * partner_motion.duration(), duration = 0.7 * partner_motion.duration();
+  const int n = 31;
+  const auto held = std::make_shared<RecordedHumanPartner>(model(), partner_motion);
+  const auto known = std::make_shared<KnownFuturePartner>(model(), partner_motion);
+  ASSERT_FALSE(held->future_known());
+  const Trajectory reach = active_reach(t0, duration, n);
+
+  std::vector<PartnerState> forecast;
+  for (int i = 0; i < n; ++i) forecast.push_back(held->state_at(t0 + reach.dt * i));
+  const double with_forecast = PlanCost(known, t0, duration, n).cost(reach);
+  const double with_held = PlanCost(held, t0, duration, n).cost(reach);
+  const PlanCost reference(nullptr, t0, duration, n);
+  EXPECT_EQ(with_forecast, reference.direct(reach, forecast));
+  EXPECT_EQ(with_held, reference.direct(reach, {held->state_at(t0)}));
+  EXPECT_NE(with_forecast, with_held) << "the partner does not move over the plan";
+
+  // Without the number of waypoints there is nothing to forecast at: the partner is held.
+  PlanCost unknown_count(known, t0, duration, n);
+  unknown_count.plan.num_waypoints = 0;
+  EXPECT_EQ(unknown_count.cost(reach), with_held);
+}
+
+TEST(FeatureCost, TheStartCollisionProbeFacesThePartnerAtThePlansStart) {
+  // The partner's own configuration puts the arm inside the partner's body at the plan's start;
+  // the active person's recorded configuration of that instant is clear of it.
+  const int n = 21;
+  const Motion partner_motion = as_motion(pair().partner);
+  const double t0 = 0.2 * partner_motion.duration(), duration = 0.7 * partner_motion.duration();
+  const auto known = std::make_shared<KnownFuturePartner>(model(), partner_motion);
+  PlanCost setup(known, t0, duration, n);
+  const auto cost = setup.factory.make(setup.plan);
+  auto ws = cost->make_workspace(n);
+  const Configuration on_partner = sample_motion_at(partner_motion, t0);
+  EXPECT_TRUE(cost->in_collision(on_partner, ws.get()));
+  const Configuration own = sample_motion_at(as_motion(pair().active), t0);
+  EXPECT_FALSE(cost->in_collision(own, ws.get()));
+}
+
+}  // namespace
+}  // namespace reachcast
