@@ -52,6 +52,7 @@ add_library(reachcast
   # io
   src/io/csv.cpp
   src/io/joint_centres.cpp
+  src/io/read_recording.cpp
   src/io/recording.cpp
   src/model/joint_limits.cpp
   # scene
@@ -187,7 +188,7 @@ add_executable(reachcast_cli
   apps/reachcast/cmd_stream.cpp)
 set_target_properties(reachcast_cli PROPERTIES OUTPUT_NAME reachcast)
 target_compile_options(reachcast_cli PRIVATE ${REACHCAST_WARNINGS})
-target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11)
+target_link_libraries(reachcast_cli PRIVATE reachcast CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_source_files_properties(apps/reachcast/cmd_recordings.cpp
   PROPERTIES COMPILE_DEFINITIONS "REACHCAST_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 

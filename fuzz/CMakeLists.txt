@@ -22,6 +22,7 @@ add_library(reachcast_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/src/io/csv.cpp
   ${PROJECT_SOURCE_DIR}/src/io/recording.cpp
   ${PROJECT_SOURCE_DIR}/src/io/joint_centres.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/read_recording.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/geometry.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/scene.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/clearance.cpp

@@ -2,6 +2,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
@@ -19,25 +21,39 @@ void add_features(CLI::App& app) {
   struct Args {
     std::string recording, partner, scene;
     int waypoints = 100;
+    bool json = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--recording", args->recording, "Active person's recording (50-column CSV)")
+  cmd->add_option("--recording", args->recording,
+                  "Active person's recording (50- or 12-column CSV)")
       ->required();
   cmd->add_option("--partner", args->partner, "Partner's recording of the same window");
   cmd->add_option("--scene", args->scene, "Scene JSON (obstacles)");
   cmd->add_option("--waypoints", args->waypoints, "Waypoints the motion is resampled to")
       ->capture_default_str()
       ->check(CLI::Range(2, 100000));
+  cmd->add_flag("--json", args->json, "One JSON document instead of CSV");
   cmd->callback([args] {
     const HumanModel model = HumanModel::load_default();
-    const Recording active = read_configuration_csv(args->recording);
+    const Recording active = read_recording(args->recording);
     Recording partner;
-    if (!args->partner.empty()) partner = read_configuration_csv(args->partner);
+    if (!args->partner.empty()) partner = read_recording(args->partner);
     Scene scene;
     if (!args->scene.empty()) scene = Scene::load(args->scene);
     const FeatureSet set;
     const Vector phi = recorded_features(
         model, set, active, args->partner.empty() ? nullptr : &partner, &scene, args->waypoints);
+    if (args->json) {
+      nlohmann::ordered_json values;
+      for (int k = 0; k < set.size(); ++k) values[set.names()[k]] = phi[k];
+      const nlohmann::ordered_json doc = {{"recording", args->recording},
+                                          {"partner", args->partner},
+                                          {"scene", args->scene},
+                                          {"waypoints", args->waypoints},
+                                          {"features", values}};
+      std::cout << doc.dump(2) << "\n";
+      return;
+    }
     std::cout << "feature,value\n";
     for (int k = 0; k < set.size(); ++k) {
       std::cout << set.names()[k] << "," << format_number(phi[k]) << "\n";

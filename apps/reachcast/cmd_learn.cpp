@@ -1,6 +1,8 @@
 // learn: feature weights from recorded reaches (Goalset-PIIRL sampling + IOC).
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "option_args.hpp"
 #include "reachcast/core/atomic_file.hpp"
@@ -16,6 +18,7 @@ void add_learn(CLI::App& app) {
   struct Args {
     std::string recordings, partners, scene, limits, output;
     bool online = false;
+    bool json = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--recordings", args->recordings,
@@ -31,6 +34,9 @@ void add_learn(CLI::App& app) {
   cmd->add_flag("--online", args->online,
                 "Also store the online model (candidate goals, duration model, temperature) for "
                 "`reachcast stream`");
+  cmd->add_flag("--json", args->json,
+                "One JSON document on stdout instead of the text report (the weights are still "
+                "written to -o)");
   auto options = add_options<LearnOptions>(cmd);
   cmd->callback([args, options] {
     check_output_file(args->output);  // before the learning, not after
@@ -52,7 +58,24 @@ void add_learn(CLI::App& app) {
           &weights);
     }
     save_weights(weights, args->output);
-    std::cout << result.brief_report() << "\nweights written to " << args->output << "\n";
+    if (args->json) {
+      nlohmann::ordered_json named;
+      for (const auto& [name, value] : weights.weights) named[name] = value;
+      const nlohmann::ordered_json doc = {{"status", to_string(result.status)},
+                                          {"usable", result.usable()},
+                                          {"message", result.message},
+                                          {"report", result.brief_report()},
+                                          {"output", args->output},
+                                          {"iterations", result.ioc.iterations},
+                                          {"demonstrations", result.num_demonstrations},
+                                          {"used_demonstrations", result.num_used_demonstrations},
+                                          {"regularizer", result.regularizer},
+                                          {"warnings", result.warnings},
+                                          {"weights", named}};
+      std::cout << doc.dump(2) << "\n";
+    } else {
+      std::cout << result.brief_report() << "\nweights written to " << args->output << "\n";
+    }
     if (!result.usable()) {
       throw UnusableResult{"learn: " + std::string(to_string(result.status)) +
                            (result.message.empty() ? "" : ": " + result.message)};

@@ -2,12 +2,14 @@
 #include <cstdio>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "option_args.hpp"
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/experiments/human_robot.hpp"
-#include "reachcast/io/recording.hpp"
+#include "reachcast/io/read_recording.hpp"
 #include "reachcast/pipeline.hpp"
 #include "reachcast/prediction/registry.hpp"
 
@@ -20,9 +22,11 @@ void add_predict(CLI::App& app) {
   struct Args {
     std::string recording, partner, scene, preset, weights, limits, training, output;
     std::string robot, robot_map, robot_trajectory, robot_scenario;
+    bool json = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--recording", args->recording, "Active person's recording (50-column CSV)")
+  cmd->add_option("--recording", args->recording,
+                  "Active person's recording (50- or 12-column CSV)")
       ->required();
   auto* partner_option =
       cmd->add_option("--partner", args->partner, "Partner's recording of the same window");
@@ -51,6 +55,9 @@ void add_predict(CLI::App& app) {
   cmd->add_option("--training", args->training,
                   "Folder of training pairs (human_one/, human_two/) for the data-driven methods");
   cmd->add_option("-o,--output", args->output, "Predicted motion (50-column CSV)")->required();
+  cmd->add_flag("--json", args->json,
+                "One JSON document on stdout instead of the text line (the motion is still "
+                "written to -o)");
   auto options = add_options<PredictOptions>(cmd);
   cmd->callback([args, options] {
     check_output_file(args->output);  // before the prediction, not after
@@ -85,9 +92,9 @@ void add_predict(CLI::App& app) {
           load_training(args->training + "/human_one", args->training + "/human_two", "", model);
       inputs.training = &training.pairs;
     }
-    const Recording active = read_configuration_csv(args->recording);
+    const Recording active = read_recording(args->recording);
     Recording partner;
-    if (!args->partner.empty()) partner = read_configuration_csv(args->partner);
+    if (!args->partner.empty()) partner = read_recording(args->partner);
     Scene scene;
     if (!args->scene.empty()) scene = Scene::load(args->scene);
     RecordedReach reach =
@@ -95,11 +102,31 @@ void add_predict(CLI::App& app) {
     if (with_robot) reach.request.partner = robot_setup.partner();
     const Prediction result = predict(model, reach.request, o, inputs);
     write_configuration_csv(args->output, result.trajectory);
-    std::printf(
-        "%s: %s, %d plan(s), %d iterations, final goal error %.2f mm, %.1f ms, seed %llu -> %s\n",
-        o.method.c_str(), result.status.c_str(), result.plans, result.iterations,
-        result.goal_error * 1e3, result.seconds * 1e3, static_cast<unsigned long long>(o.seed),
-        args->output.c_str());
+    if (args->json) {
+      // SI units (m, s), unlike the text line's mm and ms.
+      const nlohmann::ordered_json doc = {{"method", o.method},
+                                          {"status", result.status},
+                                          {"usable", result.usable()},
+                                          {"report", result.brief_report()},
+                                          {"output", args->output},
+                                          {"recording", args->recording},
+                                          {"waypoints", result.trajectory.positions.cols()},
+                                          {"duration", result.trajectory.duration()},
+                                          {"plans", result.plans},
+                                          {"iterations", result.iterations},
+                                          {"goal_error", result.goal_error},
+                                          {"recognised", result.recognised},
+                                          {"seconds", result.seconds},
+                                          {"seed", o.seed}};
+      std::cout << doc.dump(2) << "\n";
+    } else {
+      std::printf(
+          "%s: %s, %d plan(s), %d iterations, final goal error %.2f mm, %.1f ms, seed %llu -> "
+          "%s\n",
+          o.method.c_str(), result.status.c_str(), result.plans, result.iterations,
+          result.goal_error * 1e3, result.seconds * 1e3, static_cast<unsigned long long>(o.seed),
+          args->output.c_str());
+    }
     if (!result.usable()) {
       throw UnusableResult{"prediction not usable: " + result.brief_report()};
     }

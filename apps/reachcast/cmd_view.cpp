@@ -42,24 +42,26 @@ void add_view(CLI::App& app) {
     std::vector<std::string> predictions;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--recording", args->recording, "Active person's recording (50-column CSV)")
+  cmd->add_option("--recording", args->recording,
+                  "Active person's recording (50- or 12-column CSV)")
       ->required();
   cmd->add_option("--partner", args->partner, "Partner's recording of the same window");
   cmd->add_option("--scene", args->scene, "Scene JSON (obstacles)");
-  cmd->add_option("--prediction", args->predictions,
-                  "Predicted motion (50-column CSV, e.g. from reachcast predict); repeatable");
+  cmd->add_option(
+      "--prediction", args->predictions,
+      "Predicted motion (50- or 12-column CSV, e.g. from reachcast predict); repeatable");
   cmd->add_option("--title", args->title, "Title of the page (default: the recording's name)");
   cmd->add_option("-o,--output", args->output, "HTML page to write")->required();
   cmd->callback([args] {
     require_viewer();
     const HumanModel model = HumanModel::load_default();
-    const Recording recording = read_configuration_csv(args->recording);
+    const Recording recording = read_recording(args->recording);
     Recording partner;
-    if (!args->partner.empty()) partner = read_configuration_csv(args->partner);
+    if (!args->partner.empty()) partner = read_recording(args->partner);
     Scene scene;
     if (!args->scene.empty()) scene = Scene::load(args->scene);
     std::vector<Recording> predictions;
-    for (const auto& p : args->predictions) predictions.push_back(read_configuration_csv(p));
+    for (const auto& p : args->predictions) predictions.push_back(read_recording(p));
     const std::string name = fs::path(args->recording).stem().string();
     const ViewerEpisode episode =
         recorded_episode(model, name, recording, args->partner.empty() ? nullptr : &partner,

@@ -10,13 +10,17 @@
 
 #include <CLI/CLI.hpp>
 
-#include "reachcast/io/recording.hpp"
+#include "reachcast/io/read_recording.hpp"
 
 namespace reachcast::cli {
 
 /// Exit codes (DESIGN.md): 0 success, 2 bad input, 3 result not usable.
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitUnusable = 3;
+
+/// Help text of an option naming a recording file (read_recording accepts both formats).
+inline constexpr const char* kRecordingHelp =
+    "Recording: 50-column configuration CSV or 12-column joint-centre CSV (fitted, 100 Hz)";
 
 /// Thrown by a subcommand whose result was written but is not usable (exit code 3).
 struct UnusableResult {
@@ -56,9 +60,9 @@ inline const CLI::Validator kSeed(
     },
     "SEED");
 
-/// Where the embedded recordings (data/tro2016) are looked for, in order: $REACHCAST_EMBEDDED_DATA
-/// alone if it is set, else the source tree's data/ and the installed share/reachcast/data beside
-/// the program.
+/// Where the embedded recordings (data/tro2016) are looked for: $REACHCAST_EMBEDDED_DATA if it is
+/// set, else share/reachcast/data beside the program if it exists (an installed program), else the
+/// source tree's data/ (a program in the build tree).
 std::vector<std::string> embedded_data_dirs();
 
 /// The first of embedded_data_dirs() holding tro2016/.

@@ -1,13 +1,13 @@
 // io: recordings in the 50-column configuration format and the 12-column joint-centre format.
 #include "bindings.hpp"
-#include "reachcast/io/joint_centres.hpp"
+#include "reachcast/io/read_recording.hpp"
 
 namespace reachcast::python {
 
 Recording recording_from(const py::handle& value) {
   if (py::isinstance<Recording>(value)) return value.cast<Recording>();
   const std::string path = path_from(value);
-  return reading({path}, [&] { return read_configuration_csv(path); });
+  return reading({path}, [&] { return read_recording(path); });
 }
 
 namespace {
@@ -70,10 +70,11 @@ void bind_io(py::module_& m) {
   m.def(
       "read_recording",
       [](const fs::path& path) {
-        return reading({path.string()}, [&] { return read_configuration_csv(path.string()); });
+        return reading({path.string()}, [&] { return read_recording(path.string()); });
       },
       py::arg("path"),
-      "Reads a 50-column configuration CSV (unwrapped and repaired as the command line does).");
+      "Reads a recording as the command line does: a 50-column configuration CSV (unwrapped and "
+      "repaired) or a 12-column joint-centre CSV at 100 Hz (fitted; residual in report).");
   m.def(
       "write_recording",
       [](const fs::path& path, const Array& positions, double dt) {

@@ -101,3 +101,13 @@ def test_reads_the_uola_joint_centre_recordings(shared_data):
     assert rec.points.shape == (rec.num_frames, 4, 3) and rec.rate == 120.0
     raw = np.loadtxt(shared_data / "uola" / "traj_1.csv", delimiter=",")
     np.testing.assert_array_equal(rec.points.reshape(-1, 12), raw)
+
+
+def test_read_recording_fits_a_joint_centre_file_as_the_command_line_does(shared_data):
+    path = shared_data / "uola" / "traj_1.csv"
+    rec = reachcast.read_recording(path)
+    raw = np.loadtxt(path, delimiter=",")
+    assert rec.num_frames == len(raw) and rec.fit["fitted"]
+    np.testing.assert_allclose(rec.time, np.arange(len(raw)) / 100.0, rtol=0, atol=1e-12)
+    fitted = reachcast.fit_configurations(reachcast.read_joint_centres(path))
+    np.testing.assert_array_equal(rec.positions, fitted.positions)

@@ -24,8 +24,10 @@ def test_forward_kinematics_equals_cli_joints(cli, pair):
     centres = reachcast.joint_centres(rec.positions)
     position, quaternion = reachcast.palm_frame(rec.positions)
     assert centres.shape == (rec.num_frames, 6, 3)
-    np.testing.assert_allclose(centres.reshape(rec.num_frames, 18), table[:, 1:19], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(quaternion, table[:, 19:23], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(table[:, 0], np.arange(rec.num_frames))
+    np.testing.assert_allclose(table[:, 1], rec.time, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(centres.reshape(rec.num_frames, 18), table[:, 2:20], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(quaternion, table[:, 20:24], rtol=0, atol=1e-12)
     np.testing.assert_array_equal(position, centres[:, 5])
 
 

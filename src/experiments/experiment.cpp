@@ -20,6 +20,7 @@
 #include "reachcast/experiments/report.hpp"
 #include "reachcast/experiments/selection.hpp"
 #include "reachcast/experiments/viewer_page.hpp"
+#include "reachcast/io/read_recording.hpp"
 #include "reachcast/learning/learn.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
@@ -129,7 +130,7 @@ std::vector<TestMotion> load_test_motions(const std::string& dir,
       m.partner = std::move(loaded.partner);
       m.has_partner = true;
     } else {
-      m.active = read_configuration_csv(a.string(), reading);
+      m.active = read_recording(a.string(), reading);
       missing.push_back(m.name);
     }
     motions.push_back(std::move(m));

@@ -24,6 +24,7 @@
 #include "reachcast/experiments/report.hpp"
 #include "reachcast/experiments/viewer_page.hpp"
 #include "reachcast/io/csv.hpp"
+#include "reachcast/io/read_recording.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
 #include "reachcast/prediction/registry.hpp"
@@ -486,7 +487,7 @@ void load_rows(const Plan& plan,
           fs::copy_file(prediction, out / prediction_file(row),
                         fs::copy_options::overwrite_existing);
           Trajectory predicted;
-          predicted.positions = read_configuration_csv(prediction.string(), as_written).positions;
+          predicted.positions = read_recording(prediction.string(), as_written).positions;
           keep_palm(model, options, task, predicted, &(*outputs)[size_t(r)]);
         }
       }

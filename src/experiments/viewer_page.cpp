@@ -10,6 +10,7 @@
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/experiments/experiment.hpp"
+#include "reachcast/io/read_recording.hpp"
 #include "reachcast/model/kinematics.hpp"
 
 #ifdef REACHCAST_HAVE_VIEWER
@@ -218,7 +219,7 @@ std::vector<ViewerEpisode> experiment_episodes(const HumanModel& model,
       const fs::path file =
           fs::path(out_dir) / "predictions" / condition / (test.name + "-run0.csv");
       if (!fs::exists(file)) continue;  // a non-finite prediction is scored but not written
-      predictions.push_back(read_configuration_csv(file.string()));
+      predictions.push_back(read_recording(file.string()));
       labels.push_back(condition);
     }
     episodes.push_back(recorded_episode(model, test.name, test.active,

@@ -12,6 +12,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/input.hpp"
 #include "reachcast/io/csv.hpp"
+#include "reachcast/io/read_recording.hpp"
 #include "reachcast/model/kinematics.hpp"
 
 namespace reachcast {
@@ -127,6 +128,9 @@ void RecordingOptions::validate() const {
                "RecordingOptions::repair_euler = true with unwrap = false: "
                "the repair chooses "
                "among 2π shifts, so it needs unwrap = true");
+  check_option(joint_centre_rate >= 1.0 / kMaxTimeStep && joint_centre_rate <= 1.0 / kMinTimeStep,
+               "RecordingOptions::joint_centre_rate = ", joint_centre_rate, ": must be in [",
+               1.0 / kMaxTimeStep, ", ", 1.0 / kMinTimeStep, "] Hz");
 }
 
 int RecordingReport::repairs() const {
@@ -398,8 +402,8 @@ std::vector<RecordingPair> pair_folders(const std::string& active_dir,
 }
 
 LoadedPair load_pair(const RecordingPair& pair, const RecordingOptions& options) {
-  LoadedPair out{pair.name, read_configuration_csv(pair.active_path, options),
-                 read_configuration_csv(pair.partner_path, options)};
+  LoadedPair out{pair.name, read_recording(pair.active_path, options),
+                 read_recording(pair.partner_path, options)};
   check_input(out.active.num_frames() == out.partner.num_frames(), pair.active_path, " has ",
               out.active.num_frames(), " frames but ", pair.partner_path, " has ",
               out.partner.num_frames(), " (expected the same time window, row for row)");

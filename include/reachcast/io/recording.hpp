@@ -102,6 +102,9 @@ struct RecordingOptions {
   /// Model for the circular DoFs and the wrist check; nullptr:
   /// HumanModel::load_default(), once.
   const HumanModel* model = nullptr;
+  /// Frames per second of a 12-column joint-centre file (read_recording), whose
+  /// rows carry no time.
+  double joint_centre_rate = 100;
 
   /// @throws OptionError naming the field, its value and the
   /// constraint.
@@ -175,8 +178,8 @@ struct LoadedPair {
   Recording active, partner;
 };
 
-/// Reads both files of a pair. @throws InputError naming both files if their
-/// frame counts differ.
+/// Reads both files of a pair (read_recording: either format). @throws
+/// InputError naming both files if their frame counts differ.
 LoadedPair load_pair(const RecordingPair& pair, const RecordingOptions& options = {});
 
 /// Limits covering every frame of `recordings`: per DoF [min − m, max + m] with
