@@ -246,6 +246,13 @@ class Files:
 
 def main():
     cli, source, data, kind = sys.argv[1:5]
+    data = os.environ.get("REACHCAST_DATA", data)
+    if not os.path.isdir(data):  # the bad inputs are made from the shared recordings
+        print("shared data not found at %s (set REACHCAST_DATA)" % data)
+        if os.environ.get("CI") == "true":
+            print("CI=true: missing data is a failure")
+            return 1
+        return 77
     table = read_table(os.path.join(os.path.dirname(os.path.abspath(__file__)), "bad_inputs.txt"))
     code, mentions, command = table[kind]
     assert code in (2, 3), "the table's exit code must be 2 or 3"

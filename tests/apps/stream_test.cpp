@@ -62,6 +62,7 @@ fs::path weights_file(const HumanModel& model) {
 }
 
 TEST(StreamCommand, CorruptedLineIsReportedAndLaterUpdatesStillCome) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   const fs::path weights = weights_file(model);
   const auto dir = testing::tro_training();

@@ -206,8 +206,8 @@ TEST(GmmGmrModel, RejectsInvalidInput) {
 }
 
 TEST(GmmGmrModel, TroTrainingMotionsClassifyMostlyCorrectlyFromThirtyPercent) {
+  REACHCAST_REQUIRE_DATA();
   const auto dir = testing::tro_training();
-  if (!std::filesystem::exists(dir / "human_one")) GTEST_SKIP() << "no data at " << dir;
   const HumanModel model = HumanModel::load_default();
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   std::vector<Recording> actives;

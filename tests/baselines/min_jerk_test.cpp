@@ -20,6 +20,8 @@ using testing::training_limits;
 
 class MinJerkTest : public ::testing::Test {
  protected:
+  void SetUp() override { REACHCAST_REQUIRE_DATA(); }
+
   PredictionRequest request_for(const testing::Reach& reach) const {
     PredictionRequest r;
     r.start = reach.start;
@@ -38,7 +40,7 @@ class MinJerkTest : public ::testing::Test {
   }
 
   HumanModel model_ = HumanModel::load_default();
-  const JointLimits& limits_ = training_limits(model_);
+  const JointLimits& limits_ = testing::training_limits_if_present(model_);
 };
 
 TEST(MinJerkTiming, IsTheQuinticFromZeroToOneWithFlatEnds) {
@@ -58,6 +60,7 @@ TEST(MinJerkTiming, IsTheQuinticFromZeroToOneWithFlatEnds) {
 }
 
 TEST_F(MinJerkTest, FollowsTheStraightPalmPathWithABellShapedSpeed) {
+  REACHCAST_REQUIRE_DATA();
   for (const testing::Reach& reach : reaches()) {
     const PredictionRequest request = request_for(reach);
     const Prediction r = predict_min_jerk(model_, request);
@@ -96,6 +99,7 @@ TEST_F(MinJerkTest, FollowsTheStraightPalmPathWithABellShapedSpeed) {
 }
 
 TEST_F(MinJerkTest, StartsExactlyAtTheStartHoldsWristAndStaysWithinLimits) {
+  REACHCAST_REQUIRE_DATA();
   const DofMask movable = min_jerk_dofs();
   for (const testing::Reach& reach : reaches()) {
     const Prediction r = predict_min_jerk(model_, request_for(reach));
@@ -112,6 +116,7 @@ TEST_F(MinJerkTest, StartsExactlyAtTheStartHoldsWristAndStaysWithinLimits) {
 }
 
 TEST_F(MinJerkTest, LimitsThatBindAreRespected) {
+  REACHCAST_REQUIRE_DATA();
   // Narrow the elbow limits around the start so that IK must work against them.
   const testing::Reach reach = reaches().at(1);
   PredictionRequest request = request_for(reach);
@@ -130,6 +135,7 @@ TEST_F(MinJerkTest, LimitsThatBindAreRespected) {
 }
 
 TEST_F(MinJerkTest, NullSpacePullKeepsThePostureCloserToTheStart) {
+  REACHCAST_REQUIRE_DATA();
   const DofMask movable = min_jerk_dofs();
   double with = 0.0, without = 0.0;
   MinJerkOptions off;
@@ -148,6 +154,7 @@ TEST_F(MinJerkTest, NullSpacePullKeepsThePostureCloserToTheStart) {
 }
 
 TEST_F(MinJerkTest, UnreachableGoalIsAnInputErrorOrAStatus) {
+  REACHCAST_REQUIRE_DATA();
   const testing::Reach reach = reaches().at(0);
   PredictionRequest request = request_for(reach);
   // Far beyond any reach: invalid input by itself.
@@ -166,6 +173,7 @@ TEST_F(MinJerkTest, UnreachableGoalIsAnInputErrorOrAStatus) {
 }
 
 TEST_F(MinJerkTest, GoalBeyondThePelvisHeldArmIsAStatusAndPelvisTranslationReachesIt) {
+  REACHCAST_REQUIRE_DATA();
   // The first human_one reach ends where the arm cannot reach within the training limits without
   // the pelvis travel people make (DESIGN.md: 5 of the 73 goals).
   const testing::Reach reach = load_reach(model_, testing::human_one_files().at(0));
@@ -186,6 +194,7 @@ TEST_F(MinJerkTest, GoalBeyondThePelvisHeldArmIsAStatusAndPelvisTranslationReach
 }
 
 TEST_F(MinJerkTest, RejectsInvalidRequestsAndOptions) {
+  REACHCAST_REQUIRE_DATA();
   const testing::Reach reach = reaches().at(0);
   PredictionRequest request = request_for(reach);
   PredictionRequest bad = request;

@@ -24,7 +24,9 @@ Vector3 palm(const HumanModel& model, const Configuration& q) {
 
 class NearestNeighbourTest : public ::testing::Test {
  protected:
+  void SetUp() override { REACHCAST_REQUIRE_DATA(); }
   static void SetUpTestSuite() {
+    REACHCAST_REQUIRE_DATA();
     model_ = new HumanModel(HumanModel::load_default());
     const JointLimits& limits = training_limits(*model_);
     const auto dir = testing::tro_training();
@@ -62,6 +64,7 @@ HumanModel* NearestNeighbourTest::model_ = nullptr;
 std::vector<TrainingMotion>* NearestNeighbourTest::motions_ = nullptr;
 
 TEST_F(NearestNeighbourTest, IdenticalMotionComesBackUnchanged) {
+  REACHCAST_REQUIRE_DATA();
   const NearestNeighbourPredictor predictor(*model_, *motions_);
   for (const TrainingMotion& m : *motions_) {
     const PredictionRequest request = request_for(m);
@@ -79,6 +82,7 @@ TEST_F(NearestNeighbourTest, IdenticalMotionComesBackUnchanged) {
 }
 
 TEST_F(NearestNeighbourTest, UniformTimeScalingKeepsTheWaypoints) {
+  REACHCAST_REQUIRE_DATA();
   const NearestNeighbourPredictor predictor(*model_, *motions_);
   const TrainingMotion& m = motions_->at(2);
   PredictionRequest request = request_for(m);
@@ -90,6 +94,7 @@ TEST_F(NearestNeighbourTest, UniformTimeScalingKeepsTheWaypoints) {
 }
 
 TEST_F(NearestNeighbourTest, LeaveOneOutExcludesTheNamedMotionAndRetargets) {
+  REACHCAST_REQUIRE_DATA();
   const NearestNeighbourPredictor predictor(*model_, *motions_);
   const JointLimits& limits = training_limits(*model_);
   for (const TrainingMotion& m : *motions_) {
@@ -125,6 +130,7 @@ TEST_F(NearestNeighbourTest, LeaveOneOutExcludesTheNamedMotionAndRetargets) {
 }
 
 TEST_F(NearestNeighbourTest, CircularDofsAreBroughtIntoTheLiftOfTheStart) {
+  REACHCAST_REQUIRE_DATA();
   const TrainingMotion& m = motions_->at(4);
   const NearestNeighbourPredictor predictor(*model_, {m});
   PredictionRequest request = request_for(m);
@@ -142,6 +148,7 @@ TEST_F(NearestNeighbourTest, CircularDofsAreBroughtIntoTheLiftOfTheStart) {
 }
 
 TEST_F(NearestNeighbourTest, StartOffsetFadesOnArmDofsAndStaysOnHeldDofs) {
+  REACHCAST_REQUIRE_DATA();
   const TrainingMotion& m = motions_->at(5);
   const NearestNeighbourPredictor predictor(*model_, {m});
   PredictionRequest request = request_for(m);
@@ -167,6 +174,7 @@ TEST_F(NearestNeighbourTest, StartOffsetFadesOnArmDofsAndStaysOnHeldDofs) {
 }
 
 TEST_F(NearestNeighbourTest, PartnerWeightMakesThePartnerStartDecide) {
+  REACHCAST_REQUIRE_DATA();
   NearestNeighbourOptions options;
   options.partner_weight = 1e6;
   const NearestNeighbourPredictor predictor(*model_, *motions_, options);
@@ -187,6 +195,7 @@ TEST_F(NearestNeighbourTest, PartnerWeightMakesThePartnerStartDecide) {
 }
 
 TEST_F(NearestNeighbourTest, RejectsEmptySetsAndExcludingEverything) {
+  REACHCAST_REQUIRE_DATA();
   EXPECT_THROW(NearestNeighbourPredictor(*model_, {}), InputError);
   const TrainingMotion& m = motions_->at(0);
   const NearestNeighbourPredictor predictor(*model_, {m});

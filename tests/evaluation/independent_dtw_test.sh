@@ -4,7 +4,9 @@
 # [0235-0413], is scored against the oracle joint centres of ../shared/data.
 #   independent_dtw_test.sh REACHCAST_BIN SOURCE_DIR DATA_DIR
 set -euo pipefail
-bin=$1; src=$2; data=$3
+bin=$1; src=$2; data=${REACHCAST_DATA:-$3}
+. "$src/tests/support/require_data.sh"
+require_data "$data"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 "$src/scripts/split.sh" "$data/tro2016/training" "$work/split" 15 > /dev/null
 "$bin" experiment generalization --train "$work/split/train" --test "$work/split/test" \

@@ -80,7 +80,9 @@ Trajectory resample_motion(const Motion& m) {
 
 class ScoreRecordings : public ::testing::Test {
  protected:
+  void SetUp() override { REACHCAST_REQUIRE_DATA(); }
   static void SetUpTestSuite() {
+    REACHCAST_REQUIRE_DATA();
     model_ = new HumanModel(HumanModel::load_default());
     const auto files = testing::csv_files(testing::tro_training() / "human_one");
     ASSERT_GE(files.size(), 2u);

@@ -339,6 +339,7 @@ TEST(Experiment, OptionsAreValidated) {
 // --force replaces files by files and folders by folders: an output that is a file, or a file
 // where the experiment writes a folder (or the reverse), is refused before any work, untouched.
 TEST(Experiment, ForceNeverReplacesAFileByAFolderOrTheReverse) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   const fs::path dir =
       fs::temp_directory_path() / ("reachcast_force_" + std::to_string(::getpid()));

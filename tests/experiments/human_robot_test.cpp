@@ -78,6 +78,7 @@ RobotSetup ball_robot(const Vector3& centre, double radius) {
 // A ball centred on the palm path predicted without the robot, half way along: the prediction
 // changes, and its palm passes around the ball, never through it.
 TEST(HumanRobot, ARobotOnTheStraightPathIsAvoided) {
+  REACHCAST_REQUIRE_DATA();
   const Recording active = recording(10);
   const RecordedReach reach = recorded_reach(model(), active, nullptr, nullptr, limits());
   const Prediction alone = predict(model(), reach.request, quick(false));
@@ -113,6 +114,7 @@ TEST(HumanRobot, ARobotOnTheStraightPathIsAvoided) {
 // a reach whose single plan, which sees the robot only where it starts, runs into it: the
 // re-planned arm keeps a positive clearance on every waypoint.
 TEST(HumanRobot, ReplanningKeepsClearFromTheMovingRobot) {
+  REACHCAST_REQUIRE_DATA();
   const RobotSetup setup = load_robot_setup("", "", "", "");
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   const RecordedReach reach = recorded_reach(model(), recording(55), nullptr, &scene, limits());
@@ -129,6 +131,7 @@ TEST(HumanRobot, ReplanningKeepsClearFromTheMovingRobot) {
 }
 
 TEST(HumanRobot, ExperimentWritesScoresAndPlots) {
+  REACHCAST_REQUIRE_DATA();
   // Two training pairs and one test motion, a preset method: the outputs, not the numbers.
   const fs::path data = work_dir() / "data";
   for (const char* part : {"train", "test"}) {

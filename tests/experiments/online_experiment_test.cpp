@@ -35,6 +35,7 @@ fs::path pair_folder(const fs::path& root, const std::string& name, size_t first
 }
 
 TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
+  REACHCAST_REQUIRE_DATA();
   const fs::path root =
       fs::temp_directory_path() / ("reachcast_online_" + std::to_string(::getpid()));
   fs::remove_all(root);

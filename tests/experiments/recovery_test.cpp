@@ -66,6 +66,7 @@ RecoveryOptions study_options() {
 // the original's sample projection and is 0.77 with the default one, so it says more about the
 // sampler than about learning.
 TEST(RecoveryTest, LearnedWeightsPredictAsWellAsTheTrueOnes) {
+  REACHCAST_REQUIRE_DATA();
   const RecoveryOptions options = study_options();
   const auto pairs = first_pairs(options.motions);
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());

@@ -91,8 +91,8 @@ TEST(Interference, SelectionIsStrictlyBelowTheThresholdAndSkipsMissingPartners) 
 }
 
 TEST(Interference, RecordedPairs) {
+  REACHCAST_REQUIRE_DATA();
   const auto dir = testing::tro_training();
-  if (!std::filesystem::exists(dir / "human_one")) GTEST_SKIP() << "no data at " << dir;
   const HumanModel model = HumanModel::load_default();
   const auto pairs = pair_folders((dir / "human_one").string(), (dir / "human_two").string());
   const LoadedPair p = load_pair(pairs.front());

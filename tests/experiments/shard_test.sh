@@ -3,7 +3,9 @@
 # the same scores.csv rows and prediction files, byte for byte.
 #   shard_test.sh REACHCAST_BIN SOURCE_DIR DATA_DIR
 set -euo pipefail
-bin=$1; src=$2; data=$3
+bin=$1; src=$2; data=${REACHCAST_DATA:-$3}
+. "$src/tests/support/require_data.sh"
+require_data "$data"
 if ! command -v parallel >/dev/null; then
   if [ "${CI:-}" = true ]; then echo "GNU parallel is missing (scripts/install-deps.sh)"; exit 1; fi
   echo "skipped: GNU parallel is not installed"; exit 77

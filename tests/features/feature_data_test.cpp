@@ -107,6 +107,7 @@ std::pair<int, int> group_range(const FeatureSet& set, const char* group) {
 }
 
 TEST(FeatureData, RecordedReachesGiveFiniteNonNegativeFeatures) {
+  REACHCAST_REQUIRE_DATA();
   ASSERT_EQ(pairs().size(), 73u);
   const FeatureSet set;
   FeatureWorkspace ws = set.make_workspace(100);
@@ -146,6 +147,7 @@ TEST(FeatureData, RecordedReachesGiveFiniteNonNegativeFeatures) {
 }
 
 TEST(FeatureData, RangeNormalisationMapsTheSetIntoUnitInterval) {
+  REACHCAST_REQUIRE_DATA();
   const FeatureSet set;
   FeatureWorkspace ws = set.make_workspace(100);
   Matrix phis(set.size(), Index(pairs().size()));

@@ -34,6 +34,7 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 TEST(ReadJointCentreCsv, ReadsUolaAndRejectsBadInput) {
+  REACHCAST_REQUIRE_DATA();
   const auto file = testing::shared_data() / "uola" / "traj_1.csv";
   const auto rows = testing::read_numbers(file);
   const JointCentreRecording r = read_joint_centre_csv(file.string(), 120);
@@ -131,6 +132,7 @@ TEST(FitConfigurations, RecoversSyntheticJointCentres) {
 // Real single-arm reaches: the arm reaches every recorded elbow and wrist and
 // points at the marker.
 TEST(FitConfigurations, FitsRealUolaReaches) {
+  REACHCAST_REQUIRE_DATA();
   for (const char* name : {"traj_1.csv", "traj_57.csv", "traj_103.csv"}) {
     const auto jc = read_joint_centre_csv((testing::shared_data() / "uola" / name).string());
     const Recording r = fit_configurations(jc, model());

@@ -113,6 +113,7 @@ TEST(JointLimits, ContainsClampRange) {
 // Limits from the training folder cover every training frame once each
 // recording is brought into the limits' 2π lift.
 TEST(DeriveJointLimits, TrainingLimitsContainEveryTrainingFrame) {
+  REACHCAST_REQUIRE_DATA();
   std::vector<Recording> recordings;
   for (const char* who : {"human_one", "human_two"}) {
     for (const auto& f : testing::csv_files(testing::tro_training() / who)) {

@@ -144,6 +144,7 @@ TEST(ReadConfigurationCsv, HugeFieldsAreNotEchoed) {
 }
 
 TEST(ReadConfigurationCsv, ParseReadsTextAsReadReadsTheFile) {
+  REACHCAST_REQUIRE_DATA();
   const fs::path file = testing::tro_training() / "human_one" / "[0235-0413]_human1_.csv";
   std::ifstream in(file);
   const std::string text(std::istreambuf_iterator<char>(in), {});
@@ -291,6 +292,7 @@ std::vector<fs::path> all_recording_files() {
 // Every shared recording loads, agrees with an independent reader, and has
 // increasing time.
 TEST(ReadConfigurationCsv, EverySharedRecordingLoads) {
+  REACHCAST_REQUIRE_DATA();
   const auto files = all_recording_files();
   ASSERT_EQ(files.size(), 2u * (73 + 16));
   Index frames = 0;
@@ -343,6 +345,7 @@ TEST(EulerRepair, BranchesGiveIdenticalForwardKinematics) {
 // Repair never moves a joint centre or the hand frame, on every shared training
 // file that needed it, and it leaves fewer large jumps than unwrapping alone.
 TEST(EulerRepair, KeepsJointCentresOnRealData) {
+  REACHCAST_REQUIRE_DATA();
   RecordingOptions raw, unwrap_only;
   raw.unwrap = raw.repair_euler = false;
   unwrap_only.repair_euler = false;
@@ -377,6 +380,7 @@ TEST(EulerRepair, KeepsJointCentresOnRealData) {
 }
 
 TEST(PairFolders, TrainingGives73PairsOfEqualLength) {
+  REACHCAST_REQUIRE_DATA();
   const auto pairs = pair_folders((testing::tro_training() / "human_one").string(),
                                   (testing::tro_training() / "human_two").string());
   ASSERT_EQ(pairs.size(), 73u);

@@ -144,8 +144,8 @@ TEST(DemonstrationTest, RecordingWithoutMotionIsAnInputErrorNamingTheFile) {
 }
 
 TEST(DemonstrationTest, TrainingFolderCounts) {
+  REACHCAST_REQUIRE_DATA();
   const auto root = testing::tro_training();
-  if (!std::filesystem::is_directory(root)) GTEST_SKIP() << "no data at " << root;
   std::vector<LoadedPair> pairs;
   for (const auto& files :
        pair_folders((root / "human_one").string(), (root / "human_two").string())) {

@@ -42,6 +42,7 @@ JointLimits limits_of(const std::vector<RecordingPair>& pairs) {
 }
 
 TEST(LearnTest, ThreePairsGiveFiniteNonNegativeWeightsThatRoundTripWithTheirLimits) {
+  REACHCAST_REQUIRE_DATA();
   const auto pairs = first_pairs(3);
   const JointLimits limits = limits_of(pairs);
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
@@ -96,6 +97,7 @@ TEST(LearnTest, ThreePairsGiveFiniteNonNegativeWeightsThatRoundTripWithTheirLimi
 }
 
 TEST(LearnTest, GivenRegularizerIsUsedAndBadTextIsAnInputError) {
+  REACHCAST_REQUIRE_DATA();
   EXPECT_EQ(parse_regularizer("auto"), -1.0);
   EXPECT_EQ(parse_regularizer("0.05"), 0.05);
   EXPECT_THROW(parse_regularizer("-1"), InputError);

@@ -75,7 +75,9 @@ SamplerOptions small_options(int threads) {
 
 class SamplerTest : public ::testing::Test {
  protected:
+  void SetUp() override { REACHCAST_REQUIRE_DATA(); }
   static void SetUpTestSuite() {
+    REACHCAST_REQUIRE_DATA();
     demos_ = new std::vector<Demonstration>(training_demonstrations(2));
     result_ = new SamplerResult(sample_demonstrations(*demos_, model(), &scene(),
                                                       testing::training_limits(model()),
@@ -92,6 +94,7 @@ std::vector<Demonstration>* SamplerTest::demos_ = nullptr;
 SamplerResult* SamplerTest::result_ = nullptr;
 
 TEST_F(SamplerTest, BitIdenticalForAnyThreadCount) {
+  REACHCAST_REQUIRE_DATA();
   const SamplerResult two =
       sample_demonstrations(*demos_, model(), &scene(), testing::training_limits(model()),
                             FeatureSet{}, small_options(2));
@@ -113,6 +116,7 @@ TEST_F(SamplerTest, BitIdenticalForAnyThreadCount) {
 }
 
 TEST_F(SamplerTest, AcceptedSamplesStartAtTheDemoEndOnTheGoalWithinLimitsCollisionFree) {
+  REACHCAST_REQUIRE_DATA();
   const JointLimits& limits = testing::training_limits(model());
   const FeatureSet set;
   FeatureWorkspace ws = set.make_workspace(100);
@@ -165,6 +169,7 @@ TEST_F(SamplerTest, AcceptedSamplesStartAtTheDemoEndOnTheGoalWithinLimitsCollisi
 // The original's limit metric (an option): accepted samples still lie within the limits and end on
 // the goal, and the result is still independent of the thread count.
 TEST_F(SamplerTest, OriginalLimitMetricKeepsTheGuarantees) {
+  REACHCAST_REQUIRE_DATA();
   const JointLimits& limits = testing::training_limits(model());
   SamplerOptions options = small_options(1);
   options.limits_in_sampling_metric = false;
@@ -221,6 +226,7 @@ TEST_F(SamplerTest, SpreadMovesTheEndBeforeAndKeepsPosturesApartAfterTheGoalSet)
 }
 
 TEST(SamplerTest2, PartnerIntersectingEverySampleIsReportedNotThrown) {
+  REACHCAST_REQUIRE_DATA();
   // Under the strict rule, with one demonstration that is collision-free itself.
   std::vector<Demonstration> demos;
   {
@@ -267,6 +273,7 @@ TEST(SamplerTest2, PartnerIntersectingEverySampleIsReportedNotThrown) {
 }
 
 TEST(SamplerTest2, StrictRuleAcceptsOnlyCollisionFreeSamples) {
+  REACHCAST_REQUIRE_DATA();
   const std::vector<Demonstration> demos = training_demonstrations(3);
   SamplerOptions options = small_options(2);
   options.samples = 4;

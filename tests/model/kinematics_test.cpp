@@ -23,6 +23,7 @@ Configuration config_from_row(const std::vector<double>& row) {
 // The oracle files hold joint centres computed by an independent implementation of the reference
 // model. A wrong axis, sign or offset anywhere in the chain moves these points by centimetres.
 TEST(Kinematics, JointCentresMatchIndependentOracle) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   const auto oracle_root = shared_data() / "tro2016" / "joint-centres";
   int files = 0;

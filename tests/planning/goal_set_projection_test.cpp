@@ -27,6 +27,7 @@ Vector noise_scale(const JointLimits& limits, double factor) {
 class GoalSetProjectionTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    REACHCAST_REQUIRE_DATA();
     reach_ = load_reach(model_, testing::human_one_files().at(3));
     // A straight line to the recorded end, bent by correlated noise: its palm misses the goal.
     positions_ = straight_line(reach_.start, reach_.end, 100, reach_.duration).positions;
@@ -37,7 +38,7 @@ class GoalSetProjectionTest : public ::testing::Test {
   }
 
   HumanModel model_ = HumanModel::load_default();
-  const JointLimits& limits_ = training_limits(model_);
+  const JointLimits& limits_ = testing::training_limits_if_present(model_);
   TrajectoryMetric metric_ = TrajectoryMetric::stomp(100);
   testing::Reach reach_;
   Matrix positions_;

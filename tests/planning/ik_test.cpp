@@ -20,6 +20,7 @@ using testing::training_limits;
 // with the default mask (pelvis held) IK either reaches the goal or stops because movable DoFs sit
 // at their limits. Either way the result is within limits and the held DoFs keep their values.
 TEST(Ik, ReachesRecordedGoalsFromRecordedStarts) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   const JointLimits& limits = training_limits(model);
   IkOptions with_pelvis;
@@ -64,6 +65,7 @@ TEST(Ik, ReachesRecordedGoalsFromRecordedStarts) {
 // configuration change matches the minimal-norm linear solution J⁺δ, and a goal already reached
 // returns the start unchanged.
 TEST(Ik, SmallDisplacementGivesTheMinimalNormChange) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   JointLimits no_limits = training_limits(model);
   no_limits.bounded.fill(false);
@@ -91,6 +93,7 @@ TEST(Ik, SmallDisplacementGivesTheMinimalNormChange) {
 }
 
 TEST(Ik, RefusesGoalsOutOfReachAndNonFiniteInput) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   const JointLimits& limits = training_limits(model);
   const testing::Reach reach = load_reach(model, testing::human_one_files().at(0));

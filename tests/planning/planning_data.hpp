@@ -32,6 +32,13 @@ inline const JointLimits& training_limits(const HumanModel& model) {
   return limits;
 }
 
+/// training_limits(model) if the shared data is there, else empty limits: for fixture members,
+/// which are built before SetUp's REACHCAST_REQUIRE_DATA() can skip the test.
+inline const JointLimits& training_limits_if_present(const HumanModel& model) {
+  static const JointLimits none;
+  return missing_shared_data().empty() ? training_limits(model) : none;
+}
+
 /// Palm position of configuration q.
 inline Vector3 palm(const HumanModel& model, const Configuration& q) {
   KinematicsData fk;

@@ -41,6 +41,7 @@ ReplanResult run(bool replan, int threads, std::uint64_t seed = 5) {
 }
 
 TEST(Replanner, ExecutedMotionHasTheRecordedStartDurationAndEndsAtTheGoal) {
+  REACHCAST_REQUIRE_DATA();
   const ReachSetup& s = setup();
   for (bool replan : {false, true}) {
     const ReplanResult r = run(replan, 1);
@@ -64,6 +65,7 @@ TEST(Replanner, ExecutedMotionHasTheRecordedStartDurationAndEndsAtTheGoal) {
 }
 
 TEST(Replanner, BitIdenticalForAnyThreadCountAndSeedMatters) {
+  REACHCAST_REQUIRE_DATA();
   const ReplanResult a = run(true, 1), b = run(true, 2), c = run(true, 1, 6);
   EXPECT_EQ(a.executed.positions, b.executed.positions);
   EXPECT_NE(a.executed.positions, c.executed.positions);

@@ -37,6 +37,7 @@ class AlwaysColliding : public QuadraticCost {
 class StompRealReach : public ::testing::Test {
  protected:
   void SetUp() override {
+    REACHCAST_REQUIRE_DATA();
     // A reach whose goal IK attains with the pelvis held (see ik_test).
     reach_ = load_reach(model_, testing::human_one_files().at(4));
     problem_.start = reach_.start;
@@ -58,7 +59,7 @@ class StompRealReach : public ::testing::Test {
   }
 
   HumanModel model_ = HumanModel::load_default();
-  const JointLimits& limits_ = training_limits(model_);
+  const JointLimits& limits_ = testing::training_limits_if_present(model_);
   testing::Reach reach_;
   StompProblem problem_;
   StompOptions options_;
@@ -243,6 +244,7 @@ TEST_F(StompRealReach, WarmStartKeepsTheStartAndReplansFromTheGivenTrajectory) {
 }
 
 TEST_F(StompRealReach, ShortRunWithRealFeatures) {
+  REACHCAST_REQUIRE_DATA();
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   const auto partner_files = testing::csv_files(testing::tro_training() / "human_two");
   const Matrix partner = testing::load_reach(model_, partner_files.at(4)).motion;

@@ -159,6 +159,7 @@ TEST(Quintic, StartsAtTheStateAndEndsAtRestOnTheGoal) {
 }
 
 TEST(CandidateGoals, OnePerBoxAtTheMeanFinalPalmOfItsReaches) {
+  REACHCAST_REQUIRE_DATA();
   const OnlineSetup& s = setup();
   int matched = 0;
   for (const NamedGoal& g : s.online.goals) {
@@ -190,6 +191,7 @@ TEST(CandidateGoals, OnePerBoxAtTheMeanFinalPalmOfItsReaches) {
 }
 
 TEST(OnlineModel, JsonRoundTripAndWeightsMember) {
+  REACHCAST_REQUIRE_DATA();
   const OnlineSetup& s = setup();
   OnlineModel m = s.online;
   m.prior = Vector::LinSpaced(Index(m.goals.size()), 1.0, 2.0);
@@ -212,6 +214,7 @@ TEST(OnlineModel, JsonRoundTripAndWeightsMember) {
 }
 
 TEST(DurationModel, FitsTheRemainingTimeAtLeastAsWellAsItsMean) {
+  REACHCAST_REQUIRE_DATA();
   // A least-squares fit with an intercept is never worse than the constant mean on its own
   // samples: the training reaches every 0.1 s, the palm speed over the last 0.05 s.
   const OnlineSetup& s = setup();
@@ -245,6 +248,7 @@ TEST(DurationModel, FitsTheRemainingTimeAtLeastAsWellAsItsMean) {
 }
 
 TEST(OnlinePredictor, EmptyPrefixGivesThePriorExactly) {
+  REACHCAST_REQUIRE_DATA();
   const OnlineSetup& s = setup();
   OnlineModel m = s.online;
   m.prior = Vector::LinSpaced(Index(m.goals.size()), 1.0, 3.0);
@@ -263,6 +267,7 @@ TEST(OnlinePredictor, EmptyPrefixGivesThePriorExactly) {
 }
 
 TEST(OnlinePredictor, FinishedReachMakesItsGoalTheMostLikely) {
+  REACHCAST_REQUIRE_DATA();
   const OnlineSetup& s = setup();
   OnlinePredictor p(s.model, s.weights, &s.scene, s.online, s.training.limits, s.options());
   const std::vector<OnlineUpdate> updates = replay(&p, s.test.active, &s.test.partner);
@@ -292,6 +297,7 @@ TEST(OnlinePredictor, FinishedReachMakesItsGoalTheMostLikely) {
 }
 
 TEST(OnlinePredictor, DeterministicForASeedWhateverTheThreadCount) {
+  REACHCAST_REQUIRE_DATA();
   const OnlineSetup& s = setup();
   Recording shorter = s.test.active;
   const Index frames = std::min<Index>(shorter.num_frames(), 45);
@@ -311,6 +317,7 @@ TEST(OnlinePredictor, DeterministicForASeedWhateverTheThreadCount) {
 }
 
 TEST(Stream, MalformedLineGivesAnErrorObjectAndLaterLinesStillUpdate) {
+  REACHCAST_REQUIRE_DATA();
   const OnlineSetup& s = setup();
   std::ifstream in(s.test.active.path);
   std::vector<std::string> lines;

@@ -106,6 +106,7 @@ std::string concrete(const PredictorEntry& e) {
 }
 
 TEST(PredictorContract, EveryRegisteredPredictorKeepsIt) {
+  REACHCAST_REQUIRE_DATA();
   const ContractSetup& s = setup();
   int checked = 0;
   for (const PredictorEntry& entry : predictors().entries()) {
@@ -158,6 +159,7 @@ class BrokenPredictor : public Predictor {
 };
 
 TEST(PredictorContract, ABrokenPredictorIsCaught) {
+  REACHCAST_REQUIRE_DATA();
   const ContractSetup& s = setup();
   const std::vector<std::string> v =
       contract_violations(BrokenPredictor(), s.model, s.reach.request);

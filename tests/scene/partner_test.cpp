@@ -65,6 +65,7 @@ TEST(DistancePoints, ArePelvisWristElbowShoulder) {
 }
 
 TEST(HumanPartnerState, IsForwardKinematicsAndBodyCapsules) {
+  REACHCAST_REQUIRE_DATA();
   const Configuration q = pair().partner.positions.col(pair().partner.num_frames() / 2);
   const PartnerState state = human_partner_state(model(), q);
   EXPECT_EQ(state.capsules.size(), std::size_t(kNumPartnerCapsules));
@@ -73,6 +74,7 @@ TEST(HumanPartnerState, IsForwardKinematicsAndBodyCapsules) {
 
 // At the recorded frames the interpolation is exact; between them it is linear in time.
 TEST(RecordedHumanPartner, StateAtAFrameIsThatFrame) {
+  REACHCAST_REQUIRE_DATA();
   const Motion motion = to_motion(pair().partner);
   const RecordedHumanPartner partner(model(), motion);
   for (Index f : {Index(0), motion.num_frames() / 3, motion.num_frames() - 1}) {
@@ -99,6 +101,7 @@ TEST(RecordedHumanPartner, RejectsAnEmptyMotion) {
 
 // Every feature, through the interface and from the direct computation: the same bits.
 TEST(RecordedHumanPartner, GivesTheFeaturesOfTheDirectComputationBitForBit) {
+  REACHCAST_REQUIRE_DATA();
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   const Trajectory trajectory = to_trajectory(pair().active, 100);
   const RecordedHumanPartner partner(model(), to_motion(pair().partner));

@@ -157,6 +157,7 @@ TEST(RobotPartnerState, DistanceFeaturesEqualHandComputedValues) {
 // The human model's URDF read as a robot, with the identity mapping (the links whose origins are
 // the joint centres), gives the distance features of the recorded human.
 TEST(RobotPartner, HumanThroughTheRobotInterfaceGivesTheSameDistanceFeatures) {
+  REACHCAST_REQUIRE_DATA();
   const RobotModel robot = RobotModel::load(HumanModel::default_urdf_path());
   ASSERT_EQ(robot.num_dofs(), kNumDof);
   const std::string identity = R"({"pelvis": {"link": "PelvisBody"}, "wrist": {"link": "r_wrist_z"},

@@ -12,6 +12,7 @@ namespace reachcast {
 namespace {
 
 TEST(SceneData, FinalPalmsOfTrainingReachesLieOnTheBoxes) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   const auto files = testing::csv_files(testing::tro_training() / "human_one");

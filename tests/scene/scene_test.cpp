@@ -127,6 +127,7 @@ TEST(SceneJson, MessagesEchoOnlyAnExcerpt) {
 }
 
 TEST(SceneJson, ParseReadsTextAsLoadReadsTheFile) {
+  REACHCAST_REQUIRE_DATA();
   std::ifstream in(scene_file());
   const std::string text(std::istreambuf_iterator<char>(in), {});
   const Scene parsed = Scene::parse(text, "text");
@@ -158,6 +159,7 @@ TEST(SceneJson, AllShapesLoadWithTheirDimensions) {
 // The centre of a box lies inside by its smallest half extent; a point just above the top of a
 // target box is closest to that box.
 TEST(Scene, RealSceneHasTheTableAndSixBoxes) {
+  REACHCAST_REQUIRE_DATA();
   const Scene scene = Scene::load(scene_file().string());
   ASSERT_EQ(scene.obstacles().size(), 7u);
   std::set<std::string> names;
@@ -203,6 +205,7 @@ Configuration config_from_row(const std::vector<double>& row) {
 
 // A recorded partner frame: every capsule ends on the FK joint centres, with the model's radii.
 TEST(PartnerBody, CapsulesSitOnTheJointCentres) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   const auto files = testing::csv_files(testing::tro_training() / "human_two");
   ASSERT_FALSE(files.empty());
@@ -256,6 +259,7 @@ TEST(PartnerBody, CapsulesSitOnTheJointCentres) {
 // Spheres start and end on the joint centres and leave no gap along any segment, on recorded
 // configurations whose segment lengths differ from the nominal ones.
 TEST(ArmSpheres, CoverEachSegmentFromJointCentreToJointCentre) {
+  REACHCAST_REQUIRE_DATA();
   const HumanModel model = HumanModel::load_default();
   const ArmSphereLayout layout = arm_sphere_layout(model);
   EXPECT_GE(layout.upper_arm, 2);
