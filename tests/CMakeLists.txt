@@ -34,6 +34,7 @@ reachcast_test(scene/robot_partner_test)
 reachcast_test(io/recording_test)
 reachcast_test(io/joint_limits_test)
 reachcast_test(io/joint_centres_test)
+reachcast_test(io/read_recording_test)
 # features
 reachcast_test(features/feature_set_test)
 reachcast_test(features/term_contract_test)
@@ -50,6 +51,8 @@ reachcast_test(evaluation/scores_test)
 add_test(NAME IndependentDtw.ScoresCsvAgreesWithPythonImplementation
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/independent_dtw_test.sh
     $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(IndependentDtw.ScoresCsvAgreesWithPythonImplementation
+  PROPERTIES SKIP_RETURN_CODE 77)
 
 reachcast_test(planning/metric_test)
 reachcast_test(planning/joint_limit_projection_test)
@@ -77,7 +80,21 @@ foreach(row IN LISTS bad_input_rows)
   add_test(NAME BadInput.${kind}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.py
       $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data ${kind})
+  set_tests_properties(BadInput.${kind} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+# Missing shared data: skipped with a message, a failure under CI=true (tests/support/data.hpp).
+add_test(NAME SharedData.MissingSkipsOrFailsUnderCi
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/missing_data_test.sh
+    $<TARGET_FILE:io_read_recording_test> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:reachcast_cli>
+    ${Python3_EXECUTABLE})
+# The README documents every exit code the CLI uses (a case exiting 3 is in apps/cli_test).
+add_test(NAME Readme.DocumentsEveryExitCode
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/apps/exit_codes_test.py
+    ${PROJECT_SOURCE_DIR})
+# scripts/install-deps.sh installs only packages docs/testing.md says are used, where they are.
+add_test(NAME Deps.EveryPackageIsUsed
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/apps/dependencies_test.py
+    ${PROJECT_SOURCE_DIR})
 # baselines
 reachcast_test(baselines/min_jerk_test)
 reachcast_test(baselines/nearest_neighbour_test)

@@ -14,7 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "reachcast/experiments/viewer_page.hpp"
-#include "reachcast/io/recording.hpp"
+#include "reachcast/io/csv.hpp"
+#include "reachcast/io/read_recording.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
 #include "reachcast/scene/scene.hpp"
@@ -112,6 +113,7 @@ TEST(Cli, HelpForEverySubcommand) {
 }
 
 TEST(Cli, BadInputIsOneLineWithPositionAndExitCode2) {
+  REACHCAST_REQUIRE_DATA();
   const auto missing = run("inspect /nonexistent/file.csv");
   expect_one_line_error(missing, "/nonexistent/file.csv");
 
@@ -144,23 +146,32 @@ TEST(Cli, BadInputIsOneLineWithPositionAndExitCode2) {
 
 // `joints` writes the header of the issue and a row per frame whose numbers reproduce the oracle.
 TEST(Cli, JointsMatchesOracleFile) {
+  REACHCAST_REQUIRE_DATA();
   const auto name = "[0235-0413]_human1_.csv";
   const CliRun r = run("joints " + quote(testing::tro_training() / "human_one" / name));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string header = r.out.substr(0, r.out.find('\n'));
   EXPECT_EQ(header,
-            "frame,pelvis_x,pelvis_y,pelvis_z,torso_x,torso_y,torso_z,shoulder_x,shoulder_y,"
+            "frame,time,pelvis_x,pelvis_y,pelvis_z,torso_x,torso_y,torso_z,shoulder_x,shoulder_y,"
             "shoulder_z,elbow_x,elbow_y,elbow_z,wrist_x,wrist_y,wrist_z,palm_x,palm_y,palm_z,"
             "palm_qw,palm_qx,palm_qy,palm_qz");
   const auto printed = write_temp("joints.csv", r.out);
   const auto got = testing::read_numbers(printed);
   const auto expected = testing::read_numbers(testing::shared_data() / "tro2016" / "joint-centres" /
                                               "human_one" / name);
+  // The time column is the running sum of the file's time steps (column 0, after the first row).
+  const auto rows = testing::read_numbers(testing::tro_training() / "human_one" / name);
   ASSERT_EQ(got.size(), expected.size());
-  double worst = 0;
+  ASSERT_EQ(got.size(), rows.size());
+  double worst = 0, time = 0;
   for (size_t f = 0; f < got.size(); ++f) {
-    ASSERT_EQ(got[f].size(), 23u);
-    for (size_t c = 1; c < 23; ++c) worst = std::max(worst, std::abs(got[f][c] - expected[f][c]));
+    ASSERT_EQ(got[f].size(), 24u);
+    EXPECT_EQ(got[f][0], double(f));
+    if (f > 0) time += rows[f][0];
+    EXPECT_NEAR(got[f][1], time, 1e-12) << "frame " << f;
+    for (size_t c = 1; c < 23; ++c) {
+      worst = std::max(worst, std::abs(got[f][c + 1] - expected[f][c]));
+    }
   }
   EXPECT_LT(worst, 1e-6);
 }
@@ -246,6 +257,7 @@ TEST(Cli, ViewWritesOnePageOrRefusesInOneLine) {
 // limits at every waypoint, does not go deeper into the table than the recorded start does, and
 // is bit-identical at 1 and 2 threads.
 TEST(Cli, PredictEndsAtGoalWithinLimitsAboveTableAndThreadIndependent) {
+  REACHCAST_REQUIRE_DATA();
   const auto root = testing::tro_training();
   const std::string name = "[0593-0731]";
   const auto active = root / "human_one" / (name + "_human1_.csv");
@@ -302,6 +314,195 @@ TEST(Cli, PredictEndsAtGoalWithinLimitsAboveTableAndThreadIndependent) {
   }
 }
 
+// `inspect --json` is one JSON document with the facts of the text output: the frame count of the
+// file, the same DoF ranges (numbers that read back exactly in both) and the same problems.
+TEST(Cli, InspectJsonHasTheTextsFacts) {
+  REACHCAST_REQUIRE_DATA();
+  const auto file = testing::tro_training() / "human_one" / "[0235-0413]_human1_.csv";
+  const CliRun text = run("inspect " + quote(file));
+  const CliRun json = run("inspect --json " + quote(file));
+  ASSERT_EQ(text.code, 0) << text.err;
+  ASSERT_EQ(json.code, 0) << json.err;
+  const nlohmann::json doc = nlohmann::json::parse(json.out);  // throws if not one document
+  const auto rows = testing::read_numbers(file);
+  EXPECT_EQ(doc.at("frames").get<size_t>(), rows.size());
+  EXPECT_EQ(doc.at("format"), "configuration");
+  EXPECT_TRUE(doc.at("fit").is_null());
+  EXPECT_THAT(text.out, HasSubstr("frames: " + std::to_string(rows.size()) + "\n"));
+  EXPECT_THAT(text.out,
+              HasSubstr("problems: " + doc.at("problems").at("summary").get<std::string>()));
+  EXPECT_NEAR(1.0 / doc.at("rate").get<double>(), doc.at("time_step").at("median").get<double>(),
+              1e-12);
+  const auto& dofs = doc.at("dofs");
+  ASSERT_EQ(dofs.size(), size_t(kNumDof));
+  std::istringstream lines(text.out);
+  std::string line;
+  while (std::getline(lines, line) && line != "dof,min,max,first,last") {
+  }
+  for (const auto& dof : dofs) {
+    ASSERT_TRUE(std::getline(lines, line));
+    std::vector<std::string> cells;
+    std::stringstream cells_in(line);
+    for (std::string c; std::getline(cells_in, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 5u) << line;
+    EXPECT_EQ(cells[0], dof.at("name").get<std::string>());
+    EXPECT_EQ(std::stod(cells[1]), dof.at("min").get<double>()) << line;
+    EXPECT_EQ(std::stod(cells[2]), dof.at("max").get<double>()) << line;
+    EXPECT_EQ(std::stod(cells[3]), dof.at("first").get<double>()) << line;
+    EXPECT_EQ(std::stod(cells[4]), dof.at("last").get<double>()) << line;
+  }
+}
+
+// The 12-column joint-centre format is read wherever a recording is: inspect reports the fit
+// residual (text and JSON), joints gives one row per file row at 100 Hz, predict plans from it.
+// Another column count names both accepted ones.
+TEST(Cli, JointCentreRecordingsAreFittedWhereverARecordingIsRead) {
+  REACHCAST_REQUIRE_DATA();
+  const auto file = testing::shared_data() / "uola" / "traj_1.csv";
+  const auto rows = testing::read_numbers(file);
+  const CliRun text = run("inspect " + quote(file));
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("fit: joint centres fitted"));
+  EXPECT_THAT(text.out, HasSubstr("frames: " + std::to_string(rows.size()) + "\n"));
+  const CliRun json = run("inspect --json " + quote(file));
+  ASSERT_EQ(json.code, 0) << json.err;
+  const nlohmann::json doc = nlohmann::json::parse(json.out);
+  EXPECT_EQ(doc.at("format"), "joint-centres");
+  EXPECT_EQ(doc.at("frames").get<size_t>(), rows.size());
+  const auto& fit = doc.at("fit");
+  ASSERT_TRUE(fit.is_object());
+  for (const char* key : {"elbow", "wrist", "direction"}) {
+    const double rms = fit.at(std::string(key) + "_rms"), max = fit.at(std::string(key) + "_max");
+    EXPECT_GE(rms, 0.0) << key;
+    EXPECT_LE(rms, max) << key;
+  }
+  // The fit is evaluated: the text prints the JSON's wrist rms in mm.
+  EXPECT_THAT(text.out,
+              HasSubstr("wrist rms " + format_number(fit.at("wrist_rms").get<double>() * 1e3)));
+
+  const CliRun joints = run("joints " + quote(file));
+  ASSERT_EQ(joints.code, 0) << joints.err;
+  const auto table = testing::read_numbers(write_temp("uola_joints.csv", joints.out));
+  ASSERT_EQ(table.size(), rows.size());
+  for (size_t f = 0; f < table.size(); ++f) {
+    EXPECT_NEAR(table[f][1], double(f) / 100, 1e-12);
+    // The shoulder is put on the recorded shoulder (columns 8-10 after frame and time).
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(table[f][8 + size_t(a)], rows[f][size_t(a)], 1e-9);
+  }
+
+  const fs::path out = fs::temp_directory_path() / ("reachcast_uola_" + std::to_string(::getpid()));
+  fs::create_directories(out);
+  const CliRun predicted = run("predict --json --recording " + quote(file) +
+                               " --preset aggressive -o " + quote(out / "p.csv"));
+  EXPECT_EQ(predicted.code, 0) << predicted.err << predicted.out;
+  ASSERT_FALSE(predicted.out.empty()) << predicted.err;
+  EXPECT_EQ(nlohmann::json::parse(predicted.out).at("status"), "ok");
+  EXPECT_GT(read_recording((out / "p.csv").string()).num_frames(), 1);
+
+  const auto seven = write_temp("seven.csv", "1,2,3,4,5,6,7\n1,2,3,4,5,6,7\n");
+  for (const char* command :
+       {"inspect ", "joints ", "predict --preset aggressive -o x.csv --recording "}) {
+    const CliRun r = run(command + quote(seven));
+    expect_one_line_error(r, "seven.csv:1: found 7 fields, expected 50");
+    EXPECT_THAT(r.err, HasSubstr(" or 12 ")) << command;
+  }
+}
+
+// `features --json` holds the CSV's names in order with the same values.
+TEST(Cli, FeaturesJsonHasTheCsvValues) {
+  REACHCAST_REQUIRE_DATA();
+  const auto root = testing::tro_training();
+  const std::string args = "features --recording " +
+                           quote(root / "human_one" / "[0235-0413]_human1_.csv") + " --partner " +
+                           quote(root / "human_two" / "[0235-0413]_human2_.csv") + " --scene " +
+                           quote(testing::shared_data() / "tro2016" / "scene.json");
+  const CliRun text = run(args);
+  const CliRun json = run(args + " --json");
+  ASSERT_EQ(text.code, 0) << text.err;
+  ASSERT_EQ(json.code, 0) << json.err;
+  const nlohmann::ordered_json doc = nlohmann::ordered_json::parse(json.out);
+  const auto& features = doc.at("features");
+  std::istringstream lines(text.out);
+  std::string line;
+  ASSERT_TRUE(std::getline(lines, line));
+  EXPECT_EQ(line, "feature,value");
+  size_t n = 0;
+  auto it = features.begin();
+  while (std::getline(lines, line)) {
+    ASSERT_NE(it, features.end()) << line;
+    const size_t comma = line.find(',');
+    EXPECT_EQ(line.substr(0, comma), it.key());
+    EXPECT_EQ(std::stod(line.substr(comma + 1)), it.value().get<double>()) << line;
+    ++it;
+    ++n;
+  }
+  EXPECT_EQ(it, features.end());
+  EXPECT_GT(n, 0u);
+}
+
+// `predict --json` reports what the text line does and still writes the motion; a result that is
+// not usable exits 3 (README: exit codes) after writing the file and the JSON document.
+TEST(Cli, PredictJsonAndExitCode3ForAnUnusableResult) {
+  REACHCAST_REQUIRE_DATA();
+  const auto root = testing::tro_training();
+  const fs::path dir =
+      fs::temp_directory_path() / ("reachcast_pjson_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string common = "predict --recording " +
+                             quote(root / "human_one" / "[0235-0413]_human1_.csv") +
+                             " --preset aggressive --seed 2 --set stomp.max_iterations=5";
+  const CliRun text = run(common + " -o " + quote(dir / "text.csv"));
+  const CliRun json = run(common + " --json -o " + quote(dir / "json.csv"));
+  ASSERT_EQ(text.code, 0) << text.err;
+  ASSERT_EQ(json.code, 0) << json.err;
+  const nlohmann::json doc = nlohmann::json::parse(json.out);
+  EXPECT_EQ(doc.at("status"), "ok");
+  EXPECT_EQ(doc.at("usable"), true);
+  EXPECT_EQ(doc.at("output"), (dir / "json.csv").string());
+  EXPECT_EQ(doc.at("seed"), 2);
+  const Recording written = read_recording((dir / "json.csv").string());
+  EXPECT_EQ(doc.at("waypoints").get<Index>(), written.num_frames());
+  EXPECT_EQ(read_recording((dir / "text.csv").string()).positions, written.positions);
+  char goal[64];
+  std::snprintf(goal, sizeof goal, "final goal error %.2f mm",
+                doc.at("goal_error").get<double>() * 1e3);
+  EXPECT_THAT(text.out, HasSubstr(goal));
+
+  // No plan can end within 1e-300 m of the goal: not usable, written, exit 3 with one line.
+  const CliRun unusable =
+      run(common + " --json --set stomp.goal_tolerance=1e-300 -o " + quote(dir / "bad.csv"));
+  EXPECT_EQ(unusable.code, 3) << unusable.err;
+  EXPECT_THAT(unusable.err, HasSubstr("not usable"));
+  EXPECT_EQ(std::count(unusable.err.begin(), unusable.err.end(), '\n'), 1) << unusable.err;
+  EXPECT_TRUE(fs::exists(dir / "bad.csv"));
+  const nlohmann::json bad = nlohmann::json::parse(unusable.out);
+  EXPECT_EQ(bad.at("usable"), false);
+  EXPECT_NE(bad.at("status"), "ok");
+}
+
+// `learn --json` reports the status, the output and the weights by name, which are the ones written
+// to -o. The embedded recordings are enough (no shared data needed).
+TEST(Cli, LearnJsonNamesTheWrittenWeights) {
+  const fs::path data = fs::path(REACHCAST_SOURCE_DIR) / "data" / "tro2016";
+  const fs::path out =
+      fs::temp_directory_path() / ("reachcast_ljson_" + std::to_string(::getpid()));
+  fs::create_directories(out);
+  const CliRun r = run("learn --json --recordings " + quote(data / "human_one") + " --partners " +
+                       quote(data / "human_two") + " --scene " + quote(data / "scene.json") +
+                       " --set sampler.samples=5 --set regularizer=0.01 --threads 2 -o " +
+                       quote(out / "w.json"));
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc.at("usable").get<bool>(), r.code == 0);
+  EXPECT_EQ(doc.at("status") == "ok", r.code == 0);
+  EXPECT_EQ(doc.at("output"), (out / "w.json").string());
+  EXPECT_GE(doc.at("iterations").get<int>(), 0);
+  std::ifstream in(out / "w.json");
+  const nlohmann::json written = nlohmann::json::parse(in);
+  ASSERT_FALSE(doc.at("weights").empty());
+  EXPECT_EQ(doc.at("weights"), written.at("weights"));
+}
+
 TEST(Cli, OptionsListsEveryKeyAndTheProfile) {
   const CliRun text = run("options experiment");
   EXPECT_EQ(text.code, 0) << text.err;
@@ -316,6 +517,7 @@ TEST(Cli, OptionsListsEveryKeyAndTheProfile) {
 }
 
 TEST(Cli, PredictRefusesBadInputAndNeedsACost) {
+  REACHCAST_REQUIRE_DATA();
   const auto active = testing::tro_training() / "human_one" / "[0593-0731]_human1_.csv";
   expect_one_line_error(run("predict --recording " + quote(active) + " -o /tmp/x.csv"), "--preset");
   expect_one_line_error(

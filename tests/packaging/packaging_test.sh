@@ -16,10 +16,14 @@ cmake -S "$src/tests/packaging" -B "$work/consumer" -G "$generator" -DCMAKE_CXX_
 cmake --build "$work/consumer" > /dev/null
 "$work/consumer/consumer" "$prefix/share/reachcast/models/human23.urdf"
 
-# The installed CLI: `demo --help` names the installed data, which is there.
+# The installed CLI: `demo --help` names the installed data, which is there, and not the source
+# tree's data/ (which still exists here).
 data=$prefix/share/reachcast/data
 help=$("$prefix/bin/reachcast" demo --help)
 grep -qF "$data" <<< "$help" || { echo "demo --help does not name $data:"; echo "$help"; exit 1; }
+if grep -qF "$src/data" <<< "$help"; then
+  echo "the installed demo --help names the source tree's $src/data:"; echo "$help"; exit 1
+fi
 test -f "$data/tro2016/scene.json" && test -f "$data/NOTICE.md"
 # A prediction from installed files only: the installed model and limits, an installed recording.
 recording=$(ls "$data"/tro2016/human_one/*.csv | head -1)
