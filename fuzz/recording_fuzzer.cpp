@@ -1,10 +1,11 @@
-// Fuzzes the 50-column configuration reader (parse_configuration_csv) and what the commands do
-// with an accepted recording first: the report, a trajectory, and writing it back.
+// Fuzzes the recording reader of the commands (parse_recording: the 50-column configuration CSV,
+// or the 12-column joint-centre CSV and its fit) and what the commands do with an accepted
+// recording first: the report and a trajectory.
 #include <cmath>
 
 #include "fuzz_support.hpp"
 #include "reachcast/core/input.hpp"
-#include "reachcast/io/recording.hpp"
+#include "reachcast/io/read_recording.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace reachcast;
@@ -12,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::run([&] {
     RecordingOptions options;
     options.model = &model;
-    const Recording r = parse_configuration_csv(fuzz::text_of(data, size), "fuzz.csv", options);
+    const Recording r = parse_recording(fuzz::text_of(data, size), "fuzz.csv", options);
     fuzz::require(r.num_frames() >= 2, "fewer than 2 frames");
     fuzz::require(r.positions.allFinite(), "a non-finite position");
     fuzz::require(std::isfinite(r.duration()) && r.duration() > 0, "a non-finite duration");

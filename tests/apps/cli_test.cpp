@@ -399,6 +399,15 @@ TEST(Cli, JointCentreRecordingsAreFittedWhereverARecordingIsRead) {
   EXPECT_EQ(nlohmann::json::parse(predicted.out).at("status"), "ok");
   EXPECT_GT(read_recording((out / "p.csv").string()).num_frames(), 1);
 
+  const CliRun features = run("features --json --recording " + quote(file));
+  ASSERT_EQ(features.code, 0) << features.err;
+  EXPECT_FALSE(nlohmann::json::parse(features.out).at("features").empty());
+  const CliRun limits =
+      run("limits --data " + quote(file.parent_path()) + " -o " + quote(out / "uola_limits.json"));
+  ASSERT_EQ(limits.code, 0) << limits.err;
+  const size_t recordings = testing::csv_files(file.parent_path()).size();
+  EXPECT_THAT(limits.out, HasSubstr("limits from " + std::to_string(recordings) + " recordings"));
+
   const auto seven = write_temp("seven.csv", "1,2,3,4,5,6,7\n1,2,3,4,5,6,7\n");
   for (const char* command :
        {"inspect ", "joints ", "predict --preset aggressive -o x.csv --recording "}) {
