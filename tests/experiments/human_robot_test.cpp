@@ -78,6 +78,7 @@ RobotSetup ball_robot(const Vector3& centre, double radius) {
 // A ball centred on the palm path predicted without the robot, half way along: the prediction
 // changes, and its palm passes around the ball, never through it.
 TEST(HumanRobot, ARobotOnTheStraightPathIsAvoided) {
+  REACHCAST_REQUIRE_DATA();
   const Recording active = recording(10);
   const RecordedReach reach = recorded_reach(model(), active, nullptr, nullptr, limits());
   const Prediction alone = predict(model(), reach.request, quick(false));
@@ -125,6 +126,7 @@ class HeldPartner : public Partner {
 // each plan, the single plan and the re-planned motion keep a positive clearance on every
 // waypoint.
 TEST(HumanRobot, TheRobotsKnownFutureKeepsThePlansClear) {
+  REACHCAST_REQUIRE_DATA();
   const RobotSetup setup = load_robot_setup("", "", "", "");
   const Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
   const RecordedReach reach = recorded_reach(model(), recording(55), nullptr, &scene, limits());
@@ -149,6 +151,7 @@ TEST(HumanRobot, TheRobotsKnownFutureKeepsThePlansClear) {
 }
 
 TEST(HumanRobot, ExperimentWritesScoresAndPlots) {
+  REACHCAST_REQUIRE_DATA();
   // Two training pairs and one test motion, a preset method: the outputs, not the numbers.
   const fs::path data = work_dir() / "data";
   for (const char* part : {"train", "test"}) {

@@ -93,6 +93,7 @@ struct PlanCost {
 };
 
 TEST(FeatureCostFactory, AKnownFutureIsForecastAtEveryWaypointAnUnknownOneIsHeld) {
+  REACHCAST_REQUIRE_DATA();
   const Motion partner_motion = as_motion(pair().partner);
   // A plan over the middle of the recording: the partner's future is recorded throughout.
   const double t0 = 0.2 * partner_motion.duration(), duration = 0.7 * partner_motion.duration();
@@ -118,6 +119,7 @@ TEST(FeatureCostFactory, AKnownFutureIsForecastAtEveryWaypointAnUnknownOneIsHeld
 }
 
 TEST(FeatureCost, TheStartCollisionProbeFacesThePartnerAtThePlansStart) {
+  REACHCAST_REQUIRE_DATA();
   // The partner's own configuration puts the arm inside the partner's body at the plan's start;
   // the active person's recorded configuration of that instant is clear of it.
   const int n = 21;
