@@ -40,6 +40,8 @@ py::dict scores_dict(const MotionScores& s) {
   d["dtw_joints"] = s.dtw_joints;
   d["sal_task"] = s.sal_task;
   d["sal_joints"] = s.sal_joints;
+  d["sparc_task"] = s.sparc_task;
+  d["sparc_joints"] = s.sparc_joints;
   return d;
 }
 
@@ -127,8 +129,8 @@ void bind_evaluation(py::module_& m) {
       py::arg("model") = nullptr,
       "The scores of a prediction (a Prediction, or configurations (N, 23) at step dt) against "
       "its recording (object or path), as the experiments compute them: {dtw_task, dtw_joints, "
-      "sal_task, sal_joints} (SAL as the relative difference in %, > 0: the prediction is "
-      "smoother).");
+      "sal_task, sal_joints, sparc_task, sparc_joints} (SAL and SPARC as the relative "
+      "difference in %, > 0: the prediction is smoother).");
 }
 
 }  // namespace reachcast::python

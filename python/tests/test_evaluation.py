@@ -88,7 +88,8 @@ def test_evaluate_uses_the_same_dtw(pair):
     rec = reachcast.read_recording(pair[0])
     p = reachcast.predict(rec, scene=pair[2], method="min-jerk")
     scores = reachcast.evaluate(rec, p)
-    assert set(scores) == {"dtw_task", "dtw_joints", "sal_task", "sal_joints"}
+    assert set(scores) == {"dtw_task", "dtw_joints", "sal_task", "sal_joints", "sparc_task",
+                           "sparc_joints"}
     assert scores["dtw_joints"] == reachcast.dtw(rec.positions, p.positions, "joint_centres")
     assert scores["dtw_task"] == reachcast.dtw(rec.positions, p.positions, "task_space")
     assert reachcast.evaluate(pair[0], p.positions, dt=p.dt) == scores

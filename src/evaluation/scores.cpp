@@ -1,6 +1,8 @@
 #include "reachcast/evaluation/scores.hpp"
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "reachcast/core/error.hpp"
 
@@ -27,14 +29,25 @@ MotionScores score_prediction(const HumanModel& model,
   MotionScores scores;
   scores.dtw_task = dtw(rec, pred, MotionMetric::task_space);
   scores.dtw_joints = dtw(rec, pred, MotionMetric::joint_centres);
-  const auto sal = [&](const MotionSamples& m, MotionMetric metric) {
-    return spectral_arc_length(uniform_speed_profile(m, metric, kSpectralTimeStep),
-                               kSpectralTimeStep);
-  };
-  scores.sal_task = sal_difference_percent(sal(pred, MotionMetric::task_space),
-                                           sal(rec, MotionMetric::task_space));
-  scores.sal_joints = sal_difference_percent(sal(pred, MotionMetric::joint_centres),
-                                             sal(rec, MotionMetric::joint_centres));
+  for (const MotionMetric metric : {MotionMetric::task_space, MotionMetric::joint_centres}) {
+    const std::vector<double> speed_pred = uniform_speed_profile(pred, metric, kSpectralTimeStep);
+    const std::vector<double> speed_rec = uniform_speed_profile(rec, metric, kSpectralTimeStep);
+    const double sal = sal_difference_percent(spectral_arc_length(speed_pred, kSpectralTimeStep),
+                                              spectral_arc_length(speed_rec, kSpectralTimeStep));
+    // SPARC is 0 when its adaptive range holds one bin: no relative difference then.
+    const double sparc_rec = sparc(speed_rec, kSpectralTimeStep);
+    const double sparc_diff =
+        sparc_rec == 0.0
+            ? std::numeric_limits<double>::quiet_NaN()
+            : 100.0 * (sparc(speed_pred, kSpectralTimeStep) - sparc_rec) / std::abs(sparc_rec);
+    if (metric == MotionMetric::task_space) {
+      scores.sal_task = sal;
+      scores.sparc_task = sparc_diff;
+    } else {
+      scores.sal_joints = sal;
+      scores.sparc_joints = sparc_diff;
+    }
+  }
   return scores;
 }
 

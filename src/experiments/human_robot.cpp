@@ -344,7 +344,7 @@ HumanRobotResult run_human_robot(const std::string& train_dir,
                               predicted);
     } else {
       const double nan = std::numeric_limits<double>::quiet_NaN();
-      row.scores = {nan, nan, nan, nan};
+      row.scores = {nan, nan, nan, nan, nan, nan};
       row.min_clearance = nan;
       row.status = "non_finite_prediction";
     }

@@ -341,7 +341,7 @@ void run_rows(const Plan& plan,
       keep_palm(model, options, task, predicted, &output);
     } else {
       const double nan = std::numeric_limits<double>::quiet_NaN();
-      row.scores = {nan, nan, nan, nan};
+      row.scores = {nan, nan, nan, nan, nan, nan};
       status = "non_finite_prediction";
     }
     row.status = status;

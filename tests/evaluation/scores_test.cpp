@@ -122,6 +122,12 @@ TEST_F(ScoreRecordings, ResampledSelfScoresFarBetterThanAnotherMotion) {
   EXPECT_LT(std::abs(same.sal_task), 2.0);
   EXPECT_TRUE(std::isfinite(different.sal_joints));
   EXPECT_TRUE(std::isfinite(different.sal_task));
+  // SPARC of the same speed profiles: the resampled self is as smooth, another motion is not.
+  EXPECT_LT(std::abs(same.sparc_joints), 2.0);
+  EXPECT_LT(std::abs(same.sparc_task), 2.0);
+  EXPECT_TRUE(std::isfinite(different.sparc_joints));
+  EXPECT_TRUE(std::isfinite(different.sparc_task));
+  EXPECT_GT(std::abs(different.sparc_task), std::abs(same.sparc_task));
 }
 
 TEST_F(ScoreRecordings, RejectsTooShortMotions) {

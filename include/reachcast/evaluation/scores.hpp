@@ -19,6 +19,11 @@ struct MotionScores {
   double sal_task = 0.0;
   /// The same for the joint-centre speed (%).
   double sal_joints = 0.0;
+  /// 100·(SPARC_pred − SPARC_rec)/|SPARC_rec| of the task-space speed (%), SPARC (2015) with its
+  /// reference defaults; > 0: prediction smoother. NaN if the recording's SPARC is 0.
+  double sparc_task = 0.0;
+  /// The same for the joint-centre speed (%).
+  double sparc_joints = 0.0;
 };
 
 /// Relative SAL difference 100·(sal_predicted − sal_recorded)/|sal_recorded| in percent; positive
@@ -32,6 +37,8 @@ double sal_difference_percent(double sal_predicted, double sal_recorded);
 /// - SAL (2012, 1000 samples, 20 Hz): speed profiles of the same metrics with the true time steps,
 ///   both resampled to 0.01 s by linear interpolation (the identity for a prediction at 0.01 s),
 ///   then sal_difference_percent(SAL_pred, SAL_rec).
+/// - SPARC (2015, SparcOptions defaults): the same uniform speed profiles, the same relative
+///   difference.
 /// @throws InputError for a motion with fewer than 2 frames or invalid values.
 MotionScores score_prediction(const HumanModel& model,
                               const Motion& recorded,
