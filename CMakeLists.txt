@@ -114,6 +114,7 @@ add_library(reachcast
   src/experiments/report.cpp
   src/experiments/selection.cpp
   src/experiments/svg.cpp
+  src/experiments/figure.cpp
   src/experiments/viewer_page.cpp
   src/experiments/online_experiment.cpp
   src/experiments/human_robot.cpp

@@ -90,6 +90,7 @@ reachcast_test(prediction/online_test)
 # experiments
 reachcast_test(experiments/selection_test)
 reachcast_test(experiments/experiment_test)
+reachcast_test(experiments/report_test)
 reachcast_test(experiments/recovery_test)
 reachcast_test(experiments/online_experiment_test)
 reachcast_test(experiments/human_robot_test)
@@ -98,6 +99,13 @@ add_test(NAME Experiment.ShardedRunMergesToTheUnshardedRows
     $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(Experiment.ShardedRunMergesToTheUnshardedRows PROPERTIES SKIP_RETURN_CODE 77)
 reachcast_test(experiments/viewer_page_test)
+# The report's redraw script on the figure CSVs of a small experiment; skipped (77) without
+# matplotlib outside CI.
+add_test(NAME Report.RedrawScriptDrawsEveryFigure
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/redraw_test.py
+    $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Report.RedrawScriptDrawsEveryFigure PROPERTIES SKIP_RETURN_CODE 77
+  TIMEOUT 300)
 # The viewer page in headless Chromium; skipped (77) without node, playwright-core or chromium.
 add_test(NAME Viewer.BrowserPage
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.sh $<TARGET_FILE:reachcast_cli>

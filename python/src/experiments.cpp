@@ -17,6 +17,8 @@ py::list score_rows(const std::vector<ScoreRow>& rows) {
     d["dtw_joints"] = r.scores.dtw_joints;
     d["sal_task"] = r.scores.sal_task;
     d["sal_joints"] = r.scores.sal_joints;
+    d["sparc_task"] = r.scores.sparc_task;
+    d["sparc_joints"] = r.scores.sparc_joints;
     d["status"] = r.status;
     d["seconds"] = r.seconds;
     out.append(d);
@@ -44,7 +46,7 @@ void bind_experiments(py::module_& m) {
       .def_property_readonly(
           "rows", [](const ExperimentResult& r) { return score_rows(r.rows); },
           "One dict per row of scores.csv: method, replan, motion, run, dtw_task, dtw_joints, "
-          "sal_task, sal_joints, status, seconds.")
+          "sal_task, sal_joints, sparc_task, sparc_joints, status, seconds.")
       .def_property_readonly("accuracy",
                              [](const ExperimentResult& r) {
                                py::list out;

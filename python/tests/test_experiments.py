@@ -47,7 +47,8 @@ def test_generalization_rows_equal_cli_scores(cli, split, embedded, tmp_path):
     for row, line in zip(result.rows, expected):
         assert (row["method"], row["motion"], row["run"], row["status"]) == (
             line["method"], line["motion"], int(line["run"]), line["status"])
-        for key in ("dtw_task", "dtw_joints", "sal_task", "sal_joints"):
+        for key in ("dtw_task", "dtw_joints", "sal_task", "sal_joints", "sparc_task",
+                    "sparc_joints"):
             # scores.csv has 10 decimals.
             assert row[key] == pytest.approx(float(line[key]), rel=0, abs=1e-9), key
 

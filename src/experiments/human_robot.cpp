@@ -434,7 +434,7 @@ HumanRobotResult run_human_robot(const std::string& train_dir,
     md += "## Warnings\n\n";
     for (const auto& w : result.warnings) md += "- " + w + "\n";
   }
-  write_file_atomically((out / "report.md").string(), md);
+  write_file_atomically((out / "report.md").string(), relative_paths(md, out.string()));
   result.seconds = since(started);
   return result;
 }

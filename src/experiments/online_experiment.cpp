@@ -20,6 +20,7 @@
 #include "reachcast/evaluation/motion_samples.hpp"
 #include "reachcast/experiments/experiment.hpp"
 #include "reachcast/experiments/online.hpp"
+#include "reachcast/experiments/report.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/planning/ik.hpp"
 
@@ -636,7 +637,8 @@ OnlineExperimentResult run_online_experiment(const std::string& train_dir,
       "runs: " + std::to_string(options.runs) + " (ioc), seed " + std::to_string(options.seed),
       "wall time: " + detail::clock_text(result.seconds),
   };
-  write_file_atomically((out / "report.md").string(), report(result, options, data));
+  write_file_atomically((out / "report.md").string(),
+                        relative_paths(report(result, options, data), out.string()));
   say("wrote " + out_dir + " (" + std::to_string(result.rows.size()) + " rows)");
   return result;
 }

@@ -101,6 +101,8 @@ struct Plan {
   std::vector<std::string> methods;  ///< methods with at least one condition, in order
   std::vector<Task> tasks;           ///< canonical order: condition, motion, run
   std::vector<std::string> warnings, learning;
+  /// The weights the learned methods use (null if none is compared), for the weights plot.
+  std::shared_ptr<const FeatureWeights> weights_single, weights_replan;
 };
 
 /// The tasks of shard `s`: every count-th task of the expensive-first order, from index − 1, so
@@ -197,6 +199,8 @@ Plan plan_experiment(const ExperimentInput& input,
       context.weights_replan = learn(true, "weights-replan.json", &replan_status);
     }
   }
+  plan.weights_single = context.weights_single;
+  plan.weights_replan = context.weights_replan;
 
   // The conditions: every method, with re-planning rows where it re-plans. A method that cannot
   // run here (e.g. no scene for GMM-GMR's classes) is skipped with a warning, before any row.
@@ -266,13 +270,12 @@ std::string prediction_file(const ScoreRow& row) {
       .string();
 }
 
-/// The palm path of a plotted row (run 0 of the first plot_motions motions).
+/// The palm path of a run-0 row (palm error of every motion, plots of the first ones).
 void keep_palm(const HumanModel& model,
-               const ExperimentOptions& options,
                const Task& task,
                const Trajectory& predicted,
                TaskOutput* output) {
-  if (task.run != 0 || task.motion >= options.plot_motions) return;
+  if (task.run != 0) return;
   Matrix points;
   forward_kinematics_batch(model, predicted.positions, &points);
   output->palm = points.middleRows<3>(3 * int(Point::palm));
@@ -334,11 +337,12 @@ void run_rows(const Plan& plan,
     row.replan = condition.replan;
     row.motion = request.name;
     row.run = task.run;
+    row.recognised = prediction.recognised;
     const Trajectory& predicted = prediction.trajectory;
     if (predicted.positions.allFinite() && predicted.num_waypoints() >= 2) {
       row.scores = score_prediction(model, reach.recorded, predicted);
       write_configuration_csv((out / prediction_file(row)).string(), predicted);
-      keep_palm(model, options, task, predicted, &output);
+      keep_palm(model, task, predicted, &output);
     } else {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       row.scores = {nan, nan, nan, nan, nan, nan};
@@ -400,6 +404,8 @@ void write_part(const ExperimentInput& input,
                         {"dtw_joints", exact(row.scores.dtw_joints)},
                         {"sal_task", exact(row.scores.sal_task)},
                         {"sal_joints", exact(row.scores.sal_joints)},
+                        {"sparc_task", exact(row.scores.sparc_task)},
+                        {"sparc_joints", exact(row.scores.sparc_joints)},
                         {"status", row.status},
                         {"seconds", exact(row.seconds)},
                         {"recognised", outputs[size_t(r)].recognised}});
@@ -444,7 +450,6 @@ Part read_part(const fs::path& folder) {
 void load_rows(const Plan& plan,
                const std::vector<Part>& parts,
                const HumanModel& model,
-               const ExperimentOptions& options,
                const fs::path& out,
                ExperimentResult* result,
                std::vector<TaskOutput>* outputs) {
@@ -476,18 +481,19 @@ void load_rows(const Plan& plan,
                     condition_name(cond.method, cond.replan), " ", motion, " run ", task.run,
                     " (the parts come from a different experiment)");
         auto number = [&](const char* key) { return std::stod(c.at(key).get<std::string>()); };
-        row.scores = {number("dtw_task"), number("dtw_joints"), number("sal_task"),
-                      number("sal_joints")};
+        row.scores = {number("dtw_task"),   number("dtw_joints"), number("sal_task"),
+                      number("sal_joints"), number("sparc_task"), number("sparc_joints")};
         row.status = c.at("status").get<std::string>();
         row.seconds = number("seconds");
         (*outputs)[size_t(r)].recognised = c.at("recognised").get<int>();
+        row.recognised = (*outputs)[size_t(r)].recognised;
         const fs::path prediction = part.folder / prediction_file(row);
         if (fs::exists(prediction)) {
           fs::copy_file(prediction, out / prediction_file(row),
                         fs::copy_options::overwrite_existing);
           Trajectory predicted;
           predicted.positions = read_configuration_csv(prediction.string(), as_written).positions;
-          keep_palm(model, options, task, predicted, &(*outputs)[size_t(r)]);
+          keep_palm(model, task, predicted, &(*outputs)[size_t(r)]);
         }
       }
     } catch (const nlohmann::json::exception& e) {
@@ -530,20 +536,64 @@ void write_outputs(const ExperimentInput& input,
     if (classifies && a.total > 0) result->accuracy.push_back(a);
   }
 
-  // Palm paths of the first test motions.
+  // Recorded palm paths of every test motion (palm error) and the plots of the first ones.
+  std::vector<Matrix> recorded_palms(plan.reaches.size());
+  for (size_t m = 0; m < plan.reaches.size(); ++m) {
+    Matrix points;
+    forward_kinematics_batch(model, plan.reaches[m].recorded.positions, &points);
+    recorded_palms[m] = points.middleRows<3>(3 * int(Point::palm));
+  }
   for (int m = 0; m < std::min(int(input.test.size()), options.plot_motions); ++m) {
+    const TestReach& reach = plan.reaches[size_t(m)];
     PathPlot plot;
     plot.motion = input.test[size_t(m)].name;
-    Matrix points;
-    forward_kinematics_batch(model, plan.reaches[size_t(m)].recorded.positions, &points);
-    plot.recorded = points.middleRows<3>(3 * int(Point::palm));
+    plot.recorded = recorded_palms[size_t(m)];
+    plot.recorded_times = reach.recorded.times;
+    if (reach.has_partner) {
+      forward_kinematics_batch(model, reach.raw_partner.positions, &plot.partner_points);
+    }
     for (const auto& t : plan.tasks) {
-      if (t.motion != m || t.run != 0 || outputs[size_t(t.row)].palm.cols() == 0) continue;
+      const Matrix& palm = outputs[size_t(t.row)].palm;
+      if (t.motion != m || t.run != 0 || palm.cols() < 2) continue;
       const Condition& c = plan.conditions[size_t(t.condition)];
       plot.conditions.push_back(condition_name(c.method, c.replan));
-      plot.predicted.push_back(outputs[size_t(t.row)].palm);
+      plot.methods.push_back(c.method);
+      plot.predicted_dt.push_back(reach.request.duration / double(palm.cols() - 1));
+      plot.predicted.push_back(palm);
     }
     result->paths.push_back(std::move(plot));
+  }
+  for (int ci = 0; ci < int(plan.conditions.size()); ++ci) {
+    ErrorCurve curve;
+    curve.method = plan.conditions[size_t(ci)].method;
+    curve.replan = plan.conditions[size_t(ci)].replan;
+    constexpr int kSteps = 50;
+    curve.mean.assign(kSteps + 1, 0.0);
+    for (int k = 0; k <= kSteps; ++k) curve.tau.push_back(double(k) / kSteps);
+    for (const auto& t : plan.tasks) {
+      const Matrix& palm = outputs[size_t(t.row)].palm;
+      if (t.condition != ci || t.run != 0 || palm.cols() < 2) continue;
+      const Vector& times = plan.reaches[size_t(t.motion)].recorded.times;
+      const Matrix& rec = recorded_palms[size_t(t.motion)];
+      const double duration = times[times.size() - 1];
+      Index j = 0;
+      for (int k = 0; k <= kSteps; ++k) {
+        const double tau = curve.tau[size_t(k)];
+        // The prediction on its uniform grid, the recording on its own times.
+        const double u = tau * double(palm.cols() - 1);
+        const Index i0 = std::min(Index(u), palm.cols() - 2);
+        const Vector3 p = palm.col(i0) + (u - double(i0)) * (palm.col(i0 + 1) - palm.col(i0));
+        const double at = tau * duration;
+        while (j + 2 < times.size() && times[j + 1] < at) ++j;
+        const double span = times[j + 1] - times[j];
+        const double w = span > 0 ? std::clamp((at - times[j]) / span, 0.0, 1.0) : 0.0;
+        const Vector3 r = rec.col(j) + w * (rec.col(j + 1) - rec.col(j));
+        curve.mean[size_t(k)] += (p - r).norm();
+      }
+      curve.motions++;
+    }
+    for (double& v : curve.mean) v /= std::max(1, curve.motions);
+    result->palm_error.push_back(std::move(curve));
   }
 
   write_file_atomically((out / "scores.csv").string(), scores_csv(result->rows));
@@ -569,18 +619,40 @@ void write_outputs(const ExperimentInput& input,
       "wall time: " + clock_text(result->seconds) + " (learning and predictions)",
   };
   report.notes = input.notes;
-  report.plots = {"plots/dtw_task.svg", "plots/dtw_joints.svg"};
-  write_file_atomically((out / "plots" / "dtw_task.svg").string(),
-                        dtw_distribution_svg(result->rows, report.methods, 0));
-  write_file_atomically((out / "plots" / "dtw_joints.svg").string(),
-                        dtw_distribution_svg(result->rows, report.methods, 1));
-  for (const auto& plot : result->paths) {
-    const std::string file = "plots/paths-" + file_safe(plot.motion) + ".svg";
-    write_file_atomically((out / file).string(), palm_paths_svg(plot));
-    report.plots.push_back(file);
+  // Every figure as SVG and as CSV, with the script that redraws the CSVs.
+  auto write_figure = [&](const Figure& figure) {
+    if (figure.panels.empty()) return;
+    const std::string file = "plots/" + figure.name;
+    write_file_atomically((out / (file + ".svg")).string(), figure_svg(figure));
+    write_file_atomically((out / (file + ".csv")).string(), figure_csv(figure));
+    report.plots.push_back(file + ".svg");
+  };
+  const auto groups = identical_method_groups(result->rows, report.methods);
+  write_figure(distribution_figure(result->rows, report.methods, 0));
+  write_figure(distribution_figure(result->rows, report.methods, 1));
+  write_figure(ioc_vs_min_jerk_figure(result->rows));
+  write_figure(palm_error_figure(result->palm_error, groups));
+  // The learned weights; the fixed ones (not learned, e.g. the penetration's) would dwarf them.
+  std::vector<std::pair<std::string, std::map<std::string, double>>> weight_sets;
+  for (const auto& [name, weights] : {std::pair{"single plan", plan.weights_single},
+                                      std::pair{"re-planning", plan.weights_replan}}) {
+    if (!weights) continue;
+    std::map<std::string, double> learned = weights->weights;
+    for (const auto& [fixed, w] : options.learn.ioc.fixed_weights) learned.erase(fixed);
+    weight_sets.push_back({name, learned});
   }
+  write_figure(weights_figure(weight_sets));
+  for (const auto& plot : result->paths) {
+    write_figure(palm_paths_figure(plot, groups));
+    write_figure(speed_profiles_figure(plot, groups));
+    if (!input.scene_path.empty() || plot.partner_points.cols() > 0) {
+      write_figure(scene_top_view_figure(input.scene, plot));
+    }
+  }
+  write_file_atomically((out / "plots" / "redraw.py").string(), redraw_script());
   const std::string viewer = write_experiment_viewer_pages(model, input, *result, out.string());
-  write_file_atomically((out / "report.md").string(), report_markdown(report, *result) + viewer);
+  write_file_atomically((out / "report.md").string(),
+                        relative_paths(report_markdown(report, *result) + viewer, out.string()));
 }
 
 ExperimentResult run_plan(const ExperimentInput& input,
@@ -613,7 +685,7 @@ ExperimentResult run_plan(const ExperimentInput& input,
   std::vector<TaskOutput> outputs(plan.tasks.size());
 
   if (parts) {
-    load_rows(plan, *parts, model, options, out, &result, &outputs);
+    load_rows(plan, *parts, model, out, &result, &outputs);
   } else {
     std::vector<int> rows;
     if (shard.count == 1) {

@@ -94,6 +94,23 @@ void SvgDocument::polyline(const std::vector<double>& x,
   body_ += "\"/>\n";
 }
 
+void SvgDocument::polygon(const std::vector<double>& x,
+                          const std::vector<double>& y,
+                          std::string_view fill,
+                          double opacity,
+                          std::string_view stroke,
+                          double stroke_width) {
+  body_ += "<polygon fill=\"" + svg_escape(fill) + "\" fill-opacity=\"" + num(opacity) +
+           "\" stroke=\"" + svg_escape(stroke) + "\" stroke-width=\"" + num(stroke_width) +
+           "\" points=\"";
+  const size_t n = std::min(x.size(), y.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (i) body_ += ' ';
+    body_ += num(x[i]) + "," + num(y[i]);
+  }
+  body_ += "\"/>\n";
+}
+
 void SvgDocument::text(double x,
                        double y,
                        std::string_view content,

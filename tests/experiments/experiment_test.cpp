@@ -29,6 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -46,7 +47,7 @@ std::vector<std::string> split(const std::string& line, char sep) {
 struct Row {
   std::string method, replan, motion;
   int run = 0;
-  double values[4] = {};
+  double values[kNumMetrics] = {};
   std::string status;
 };
 
@@ -57,19 +58,19 @@ std::vector<Row> read_scores(const fs::path& file, std::string* header) {
   std::string line;
   while (std::getline(in, line)) {
     const auto c = split(line, ',');
-    EXPECT_EQ(c.size(), 9u) << line;
-    if (c.size() != 9) continue;
+    EXPECT_EQ(c.size(), 11u) << line;
+    if (c.size() != 11) continue;
     Row r;
     r.method = c[0];
     r.replan = c[1];
     r.motion = c[2];
     r.run = std::stoi(c[3]);
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < kNumMetrics; ++k) {
       // At least 9 decimals, so that the table round-trips the scores.
       EXPECT_TRUE(std::regex_match(c[size_t(4 + k)], std::regex(R"(-?\d+\.\d{9,})"))) << c[4 + k];
       r.values[k] = std::stod(c[size_t(4 + k)]);
     }
-    r.status = c[8];
+    r.status = c[10];
     rows.push_back(r);
   }
   return rows;
@@ -131,18 +132,36 @@ TEST(Experiment, GeneralizationEndToEnd) {
                            "weights-replan.json", "plots/dtw_task.svg", "plots/dtw_joints.svg"}) {
     EXPECT_TRUE(fs::is_regular_file(f.out / file)) << file;
   }
-  int path_plots = 0;
+  // Every figure as SVG with its data as CSV, and the script that redraws them.
+  int path_plots = 0, figures = 0;
   for (const auto& e : fs::directory_iterator(f.out / "plots")) {
+    if (e.path().extension() != ".svg") continue;
+    figures++;
     path_plots += e.path().filename().string().rfind("paths-", 0) == 0;
     EXPECT_THAT(slurp(e.path()), HasSubstr("</svg>"));
+    fs::path csv = e.path();
+    csv.replace_extension(".csv");
+    EXPECT_THAT(slurp(csv), HasSubstr("panel,panel_title,")) << csv;
   }
   EXPECT_EQ(path_plots, 2);
+  for (const std::string name : {"palm-error", "ioc-vs-min-jerk", "weights"}) {
+    EXPECT_TRUE(fs::is_regular_file(f.out / "plots" / (name + ".svg"))) << name;
+  }
+  for (const auto& name : f.test_names) {
+    for (const std::string kind : {"speed-", "scene-", "paths-"}) {
+      EXPECT_TRUE(fs::is_regular_file(f.out / "plots" / (kind + file_safe(name) + ".svg")))
+          << kind << name;
+    }
+  }
+  EXPECT_THAT(slurp(f.out / "plots" / "redraw.py"), HasSubstr("import matplotlib"));
 
   // One row per (method, replan, motion, run): stochastic methods both conditions and every run,
   // deterministic ones run 0 without re-planning, the joint GMM only with a partner.
   std::string header;
   const std::vector<Row> rows = read_scores(f.out / "scores.csv", &header);
-  EXPECT_EQ(header, "method,replan,motion,run,dtw_task,dtw_joints,sal_task,sal_joints,status");
+  EXPECT_EQ(header,
+            "method,replan,motion,run,dtw_task,dtw_joints,sal_task,sal_joints,sparc_task,"
+            "sparc_joints,status");
   std::set<std::tuple<std::string, std::string, std::string, int>> expected, found;
   for (const auto& motion : f.test_names) {
     for (const char* m : {"ioc", "aggressive"}) {
@@ -181,8 +200,9 @@ TEST(Experiment, GeneralizationEndToEnd) {
     t.dt = p.duration() / double(p.num_frames() - 1);
     EXPECT_NEAR(t.duration(), recorded[r.motion].duration(), 1e-9) << file;
     const MotionScores s = score_prediction(model, recorded[r.motion], t);
-    const double again[4] = {s.dtw_task, s.dtw_joints, s.sal_task, s.sal_joints};
-    for (int k = 0; k < 4; ++k) {
+    const double again[kNumMetrics] = {s.dtw_task,   s.dtw_joints, s.sal_task,
+                                       s.sal_joints, s.sparc_task, s.sparc_joints};
+    for (int k = 0; k < kNumMetrics; ++k) {
       EXPECT_NEAR(r.values[k], again[k], 1e-7 * (1.0 + std::abs(again[k]))) << file << " " << k;
     }
     EXPECT_FALSE(r.status.empty());
@@ -201,6 +221,12 @@ TEST(Experiment, GeneralizationEndToEnd) {
   EXPECT_THAT(report, HasSubstr("seed: 7"));
   EXPECT_THAT(report, HasSubstr("without a partner file"));
   EXPECT_THAT(report, HasSubstr("plots/dtw_task.svg"));
+  EXPECT_THAT(report, HasSubstr("plots/weights.svg"));
+  // Nothing of the machine that ran it and nothing outside the repository: no absolute path
+  // (the inputs are in a temporary folder), no design document.
+  EXPECT_FALSE(std::regex_search(report, std::regex(R"((^|[\s(="'`])/[^\s/])"))) << report;
+  EXPECT_THAT(report, Not(HasSubstr("DESIGN.md")));
+  EXPECT_THAT(report, HasSubstr("training: ../train (3 pairs)"));
   // One viewer page per test motion, linked relative to the report, holding the recording, the
   // partner and every condition's run-0 prediction.
   if (viewer_available()) {

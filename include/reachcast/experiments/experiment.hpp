@@ -134,6 +134,7 @@ struct ScoreRow {
   MotionScores scores;
   std::string status;    ///< "ok" or the predictor's status (the row is scored regardless)
   double seconds = 0.0;  ///< wall time of the prediction
+  int recognised = -1;   ///< goal class the method recognised, −1 if it does not classify
 };
 
 /// GMM-GMR early classification on the test motions.
@@ -149,6 +150,22 @@ struct PathPlot {
   Matrix recorded;                      ///< 3 × F palm positions
   std::vector<std::string> conditions;  ///< condition_name()
   std::vector<Matrix> predicted;        ///< 3 × N palm positions each
+  /// Times of the recorded frames (s); empty: not known (no speed profile).
+  Vector recorded_times;
+  /// Per condition: its method (empty if not known) and the step of its waypoints (s).
+  std::vector<std::string> methods;
+  std::vector<double> predicted_dt;
+  /// The partner's joint centres (3·kNumPoints × F, Point order), empty without a partner.
+  Matrix partner_points;
+};
+
+/// Palm error over normalised time of one condition: ‖palm_pred(τ) − palm_rec(τ)‖ at τ = k/K
+/// (both motions linear in time over the same duration), the mean over the test motions (run 0).
+struct ErrorCurve {
+  std::string method;
+  bool replan = false;
+  std::vector<double> tau, mean;  ///< mean error in metres
+  int motions = 0;
 };
 
 /// What an experiment produced (also written to the output folder).
@@ -158,6 +175,7 @@ struct ExperimentResult {
   std::vector<ScoreRow> rows;
   std::vector<ClassificationAccuracy> accuracy;
   std::vector<PathPlot> paths;
+  std::vector<ErrorCurve> palm_error;  ///< per condition, in the rows' condition order
   std::vector<std::string> warnings;
   std::vector<std::string> learning;  ///< brief reports of the two weight sets
   int failed_rows = 0;                ///< rows whose status is not ok

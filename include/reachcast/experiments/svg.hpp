@@ -34,6 +34,13 @@ class SvgDocument {
                 std::string_view stroke,
                 double stroke_width = 1.0,
                 double opacity = 1.0);
+  /// Closed polygon through the points (x[i], y[i]).
+  void polygon(const std::vector<double>& x,
+               const std::vector<double>& y,
+               std::string_view fill,
+               double opacity = 1.0,
+               std::string_view stroke = "none",
+               double stroke_width = 1.0);
   /// anchor: "start", "middle" or "end"; rotate in degrees about (x, y).
   void text(double x,
             double y,
