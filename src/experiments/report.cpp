@@ -385,7 +385,10 @@ std::string report_markdown(const ReportContext& context, const ExperimentResult
   }
 
   if (!context.plots.empty()) {
-    md += "## Plots\n\n";
+    md +=
+        "## Plots\n\n"
+        "The data of every figure is in plots/NAME.csv next to its SVG; `python3 "
+        "plots/redraw.py` redraws them all with matplotlib (plots/NAME.png), for restyling.\n\n";
     for (const auto& p : context.plots) md += "![" + p + "](" + p + ")\n\n";
   }
   return md;

@@ -222,6 +222,7 @@ TEST(Experiment, GeneralizationEndToEnd) {
   EXPECT_THAT(report, HasSubstr("without a partner file"));
   EXPECT_THAT(report, HasSubstr("plots/dtw_task.svg"));
   EXPECT_THAT(report, HasSubstr("plots/weights.svg"));
+  EXPECT_THAT(report, HasSubstr("`python3 plots/redraw.py`"));
   // Nothing of the machine that ran it and nothing outside the repository: no absolute path
   // (the inputs are in a temporary folder), no design document.
   EXPECT_FALSE(std::regex_search(report, std::regex(R"((^|[\s(="'`])/[^\s/])"))) << report;
