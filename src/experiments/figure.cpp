@@ -50,17 +50,29 @@ struct Range {
   bool empty() const { return lo > hi; }
 };
 
-void draw_panel(
-    SvgDocument* doc, const FigurePanel& panel, double left, double top, double w, double h) {
-  Range xr, yr;
+/// The y values of a panel's data (0 included for columns).
+Range y_range(const FigurePanel& panel) {
+  Range yr;
+  for (const auto& s : panel.series) {
+    for (double v : s.y) yr.add(v);
+    if (s.style == "bars") yr.add(0.0);
+  }
+  return yr;
+}
+
+/// `shared_y`: the y range of every panel of the figure (Figure::share_y), else null.
+void draw_panel(SvgDocument* doc,
+                const FigurePanel& panel,
+                double left,
+                double top,
+                double w,
+                double h,
+                const Range* shared_y) {
+  Range xr, yr = shared_y ? *shared_y : y_range(panel);
   int bar_series = 0;
   for (const auto& s : panel.series) {
     for (double v : s.x) xr.add(v);
-    for (double v : s.y) yr.add(v);
-    if (s.style == "bars") {
-      yr.add(0.0);
-      bar_series++;
-    }
+    bar_series += s.style == "bars";
   }
   if (xr.empty()) xr = {0.0, 1.0};
   if (yr.empty()) yr = {0.0, 1.0};
@@ -170,6 +182,11 @@ std::string figure_svg(const Figure& figure) {
       if (!seen) legend.push_back(&s);
     }
   }
+  Range shared_y;
+  for (const auto& p : figure.panels) {
+    const Range r = y_range(p);
+    if (!r.empty()) shared_y.add(r.lo), shared_y.add(r.hi);
+  }
   const double width = std::max(cell_w * columns, 320.0);
   const int per_row = std::max(1, int(width / 240.0));
   const double legend_h = 18.0 * double((legend.size() + size_t(per_row) - 1) / size_t(per_row));
@@ -179,7 +196,8 @@ std::string figure_svg(const Figure& figure) {
   for (size_t i = 0; i < figure.panels.size(); ++i) {
     const double left = cell_w * double(int(i) % columns) + kLeft;
     const double top = title_h + cell_h * double(int(i) / columns) + kTop;
-    draw_panel(&doc, figure.panels[i], left, top, figure.panel_width, figure.panel_height);
+    draw_panel(&doc, figure.panels[i], left, top, figure.panel_width, figure.panel_height,
+               figure.share_y ? &shared_y : nullptr);
   }
   for (size_t i = 0; i < legend.size(); ++i) {
     const double x = 20.0 + 240.0 * double(int(i) % per_row);
@@ -203,7 +221,7 @@ std::string figure_csv(const Figure& figure) {
                 figure.panel_height);
   std::string out =
       "# title=" + figure.title + "\n# columns=" + std::to_string(std::max(1, figure.columns)) +
-      "\n" + panel_size +
+      "\n" + panel_size + "# share_y=" + (figure.share_y ? "yes" : "no") + "\n" +
       "panel,panel_title,x_title,y_title,equal_axes,series,series_id,style,colour,x,y,label\n";
   for (size_t p = 0; p < figure.panels.size(); ++p) {
     const FigurePanel& panel = figure.panels[p];
@@ -308,7 +326,8 @@ def draw_figure(path, fmt):
     width, height = (float(v) for v in meta.get("panel", "300,220").split(","))
     labels = max([len(label) for panel in panels.values() for label in panel["labels"].values()]
                  or [0])
-    fig, axes = plt.subplots(rows, columns, squeeze=False, figsize=(
+    fig, axes = plt.subplots(rows, columns, squeeze=False, sharey=meta.get("share_y") == "yes",
+                             figsize=(
         (width / 80 + 1.2) * columns, (height / 80 + 1.2 + labels / 14) * rows + 0.8))
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)

@@ -550,6 +550,7 @@ Figure speed_profiles_figure(const PathPlot& plot,
                              const std::vector<std::vector<std::string>>& groups) {
   Figure f;
   f.name = "speed-" + file_safe(plot.motion);
+  f.share_y = true;
   f.title = "palm speed: " + plot.motion + " (run 0), recorded against each condition";
   f.columns = 4;
   f.panel_width = 220.0;
@@ -582,6 +583,7 @@ Figure palm_error_figure(const std::vector<ErrorCurve>& curves,
                          const std::vector<std::vector<std::string>>& groups) {
   Figure f;
   f.name = "palm-error";
+  f.share_y = true;
   f.title = "palm error over normalised time (mean over the test motions, run 0)";
   f.columns = 4;
   f.panel_width = 220.0;

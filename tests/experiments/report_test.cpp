@@ -156,16 +156,38 @@ TEST(Report, FigureCsvHoldsEveryPointWithItsPanelAndCategory) {
   p.series.push_back(s);
   f.panels = {p, p};
   const auto l = lines(figure_csv(f));
-  ASSERT_EQ(l.size(), 4u + 6u);
+  ASSERT_EQ(l.size(), 5u + 6u);
   EXPECT_EQ(l[0], "# title=a, title");
   EXPECT_EQ(l[2], "# panel=300,220");
-  EXPECT_EQ(l[3],
+  EXPECT_EQ(l[3], "# share_y=no");
+  EXPECT_EQ(l[4],
             "panel,panel_title,x_title,y_title,equal_axes,series,series_id,style,colour,x,y,label");
-  EXPECT_EQ(l[4], "0,\"DTW, task\",,,no,values,0,box,black,0,1.5,c0");
-  EXPECT_EQ(l[9], "1,\"DTW, task\",,,no,values,0,box,black,1,3.5,c1");
+  EXPECT_EQ(l[5], "0,\"DTW, task\",,,no,values,0,box,black,0,1.5,c0");
+  EXPECT_EQ(l[10], "1,\"DTW, task\",,,no,values,0,box,black,1,3.5,c1");
   const std::string svg = figure_svg(f);
   EXPECT_THAT(svg, HasSubstr("</svg>"));
   EXPECT_THAT(svg, HasSubstr(">c1</text>"));
+}
+
+TEST(Report, SharedYGivesEveryPanelTheSameAxis) {
+  Figure f;
+  for (double top : {1.0, 10.0}) {
+    FigurePanel p;
+    FigureSeries s;
+    s.x = {0.0, 1.0};
+    s.y = {0.0, top};
+    p.series.push_back(s);
+    f.panels.push_back(p);
+  }
+  auto count = [](const std::string& text, const std::string& what) {
+    int n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) n++;
+    return n;
+  };
+  EXPECT_EQ(count(figure_svg(f), ">10</text>"), 1);  // only the second panel reaches 10
+  f.share_y = true;
+  EXPECT_EQ(count(figure_svg(f), ">10</text>"), 2);
+  EXPECT_THAT(figure_csv(f), HasSubstr("# share_y=yes\n"));
 }
 
 PathPlot three_conditions() {
@@ -216,6 +238,7 @@ TEST(Report, PalmErrorHasOnePanelPerDistinctCondition) {
   }
   const Figure f = palm_error_figure(curves, {{"gmm-a", "gmm-b"}, {"ioc"}});
   ASSERT_EQ(f.panels.size(), 2u);
+  EXPECT_TRUE(f.share_y);
   EXPECT_EQ(f.panels[1].title, "ioc-noreplan");
 }
 

@@ -2,13 +2,13 @@
 /// A figure of the experiment reports as data: panels of series, drawn as SVG and written as CSV
 /// (one file per figure, read by the redraw script that restyles them with matplotlib).
 ///
-/// CSV layout (figure_csv): comment lines `# title=...`, `# columns=N` and `# panel=W,H` (pixels),
-/// then the header
+/// CSV layout (figure_csv): comment lines `# title=...`, `# columns=N`, `# panel=W,H` (pixels)
+/// and `# share_y=yes|no`, then the header
 /// `panel,panel_title,x_title,y_title,equal_axes,series,series_id,style,colour,x,y,label` and one
-/// line per point (series_id: the series' index in its panel). Consecutive points of a series with style `line` form a polyline, `polygon` a filled
-/// closed outline, `segments` one segment per pair of points; `dots` are points, `bars` columns
-/// at x, `box` the values of a box plot at category x. `label` names the category at x (a
-/// categorical x axis) and is empty otherwise.
+/// line per point (series_id: the series' index in its panel). Consecutive points of a series with
+/// style `line` form a polyline, `polygon` a filled closed outline, `segments` one segment per pair
+/// of points; `dots` are points, `bars` columns at x, `box` the values of a box plot at category x.
+/// `label` names the category at x (a categorical x axis) and is empty otherwise.
 
 #include <string>
 #include <vector>
@@ -35,6 +35,7 @@ struct Figure {
   std::string title;
   int columns = 1;  ///< panels per row
   double panel_width = 300.0, panel_height = 220.0;
+  bool share_y = false;  ///< one y range for every panel (small multiples compared by eye)
   std::vector<FigurePanel> panels;
 };
 
