@@ -22,6 +22,7 @@
 #include "reachcast/model/joint_limits.hpp"
 #include "reachcast/pipeline.hpp"
 #include "reachcast/planning/feature_cost.hpp"
+#include "reachcast/planning/replanner.hpp"
 #include "reachcast/planning/stomp.hpp"
 #include "support/data.hpp"
 
@@ -153,8 +154,9 @@ BENCHMARK(BM_StompBare)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// (d) A warm-started re-plan: the default options (convergence test on), started from the plan
-// of a full prediction, as the re-planner does every 0.1 s (budget 20 ms).
+// (d) A warm-started re-plan: the default options (convergence test on) and the re-planner's
+// iteration cap, started from the plan of a full prediction, as the re-planner does every 0.1 s
+// (budget 20 ms).
 void BM_StompWarmReplan(benchmark::State& state) {
   const Fixture& f = fixture();
   StompOptions options;
@@ -166,6 +168,7 @@ void BM_StompWarmReplan(benchmark::State& state) {
   }();
   StompProblem p = f.problem(false);
   p.initial = &previous;
+  if (ReplanOptions{}.replan_iterations > 0) p.max_iterations = ReplanOptions{}.replan_iterations;
   run(state, stomp, p, *f.cost);
   state.SetLabel("warm start from a full plan, budget 20 ms");
 }

@@ -47,6 +47,7 @@ RecordedReach recorded_reach(const HumanModel& model,
 PredictOptions PredictOptions::original_2016() {
   PredictOptions o;
   o.stomp = StompOptions::original_2016();
+  o.replan_options = ReplanOptions::original_2016();
   return o;
 }
 

@@ -170,6 +170,7 @@ ExperimentOptions ExperimentOptions::original_2016() {
   o.stomp.seed_timing = original.seed_timing;
   o.stomp.limits_in_sampling_metric = original.limits_in_sampling_metric;
   o.learn.sampler = SamplerOptions::original_2016();
+  o.replan = ReplanOptions::original_2016();
   return o;
 }
 
@@ -428,7 +429,6 @@ ExperimentResult run_demo(const std::string& data_dir,
   o.threads = options.threads;
   o.learn.sampler.samples = options.samples;
   o.stomp.max_iterations = 100;
-  o.replan.replan_iterations = 30;
   o.force = true;
   o.progress = options.progress;
   if (announce) {

@@ -10,6 +10,12 @@
 
 namespace reachcast {
 
+ReplanOptions ReplanOptions::original_2016() {
+  ReplanOptions o;
+  o.replan_iterations = 0;
+  return o;
+}
+
 const OptionTable<ReplanOptions>& ReplanOptions::fields() {
   static const OptionTable<ReplanOptions> table = [] {
     using S = ReplanOptions;

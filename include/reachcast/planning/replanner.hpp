@@ -24,9 +24,13 @@ struct ReplanOptions {
   /// s, time step of the executed motion: the grid is duration / round(duration / output_dt), so
   /// the last sample is exactly at the duration and the step is within half a percent of 0.01 s.
   double output_dt = 0.01;
-  /// Iterations of the re-plans after the first (warm-started plans converge sooner); 0 = the
-  /// STOMP option (200).
-  int replan_iterations = 0;
+  /// Iterations of the re-plans after the first; 0 = the STOMP option (200, the 2016 code). A
+  /// re-plan starts from the rest of the previous plan and must fit its 0.1 s period: 10
+  /// iterations take about 16 ms on one core (docs/decisions.md).
+  int replan_iterations = 10;
+
+  /// The 2016 code: every re-plan runs the plan's iteration cap.
+  static ReplanOptions original_2016();
 
   static const OptionTable<ReplanOptions>& fields();
   /// @throws OptionError naming the field, its value and the constraint.
