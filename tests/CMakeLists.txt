@@ -124,6 +124,12 @@ add_test(NAME Report.RedrawScriptDrawsEveryFigure
     $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Report.RedrawScriptDrawsEveryFigure PROPERTIES SKIP_RETURN_CODE 77
   TIMEOUT 300)
+# scripts/person-splits.py on the T-RO training pairs: folds that keep people apart.
+add_test(NAME Splits.PersonFoldsKeepTestPeopleOutOfTraining
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/person_splits_test.py
+    ${PROJECT_SOURCE_DIR})
+set_tests_properties(Splits.PersonFoldsKeepTestPeopleOutOfTraining PROPERTIES SKIP_RETURN_CODE 77
+  ENVIRONMENT "REACHCAST_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
 # The viewer page in headless Chromium; skipped (77) without node, playwright-core or chromium.
 add_test(NAME Viewer.BrowserPage
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.sh $<TARGET_FILE:reachcast_cli>
