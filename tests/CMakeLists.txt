@@ -130,6 +130,10 @@ add_test(NAME Splits.PersonFoldsKeepTestPeopleOutOfTraining
     ${PROJECT_SOURCE_DIR})
 set_tests_properties(Splits.PersonFoldsKeepTestPeopleOutOfTraining PROPERTIES SKIP_RETURN_CODE 77
   ENVIRONMENT "REACHCAST_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+# scripts/compare-methods.py: paired differences and bootstrap intervals on synthetic scores.
+add_test(NAME Splits.ComparisonPairsMotionsAndBootstraps
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/compare_methods_test.py
+    ${PROJECT_SOURCE_DIR})
 # The viewer page in headless Chromium; skipped (77) without node, playwright-core or chromium.
 add_test(NAME Viewer.BrowserPage
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.sh $<TARGET_FILE:reachcast_cli>
