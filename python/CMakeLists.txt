@@ -5,17 +5,11 @@
 # The interpreter: the first python3 on the PATH that imports numpy (a pyenv or venv python3 in
 # front of Debian's may lack it). -DPython3_EXECUTABLE=... chooses another.
 if(NOT DEFINED Python3_EXECUTABLE)
-  string(REPLACE ":" ";" path_dirs "$ENV{PATH}")
-  foreach(dir IN LISTS path_dirs)
-    if(EXISTS "${dir}/python3")
-      execute_process(COMMAND "${dir}/python3" -c "import numpy"
-        RESULT_VARIABLE has_numpy OUTPUT_QUIET ERROR_QUIET)
-      if(has_numpy EQUAL 0)
-        set(Python3_EXECUTABLE "${dir}/python3" CACHE FILEPATH "Python of the reachcast module")
-        break()
-      endif()
-    endif()
-  endforeach()
+  include(${PROJECT_SOURCE_DIR}/cmake/python_with.cmake)
+  reachcast_python_with(numpy with_numpy)
+  if(with_numpy)
+    set(Python3_EXECUTABLE "${with_numpy}" CACHE FILEPATH "Python of the reachcast module")
+  endif()
 endif()
 if(DEFINED Python3_EXECUTABLE)
   find_package(Python3 COMPONENTS Interpreter Development.Module)

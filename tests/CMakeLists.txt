@@ -119,8 +119,14 @@ set_tests_properties(Experiment.ShardedRunMergesToTheUnshardedRows PROPERTIES SK
 reachcast_test(experiments/viewer_page_test)
 # The report's redraw script on the figure CSVs of a small experiment; skipped (77) without
 # matplotlib outside CI.
+# The script needs matplotlib, which the tests' interpreter may lack when no Python module is built.
+include(${PROJECT_SOURCE_DIR}/cmake/python_with.cmake)
+reachcast_python_with(matplotlib plot_python)
+if(NOT plot_python)
+  set(plot_python ${Python3_EXECUTABLE})
+endif()
 add_test(NAME Report.RedrawScriptDrawsEveryFigure
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/redraw_test.py
+  COMMAND ${plot_python} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/redraw_test.py
     $<TARGET_FILE:reachcast_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Report.RedrawScriptDrawsEveryFigure PROPERTIES SKIP_RETURN_CODE 77
   TIMEOUT 300)
