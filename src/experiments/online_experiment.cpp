@@ -232,48 +232,27 @@ std::vector<OnlineRow> ioc_rows(const Context& c, const TestCase& test, int m, i
   return rows;
 }
 
-std::vector<OnlineRow> min_jerk_rows(const Context& c, const TestCase& test) {
-  const OnlineExperimentOptions& options = *c.options;
+// A baseline's rows: at every observed fraction, once with the inferred goal and once with the
+// oracle's (goal fields preset). `predict(f, t, oracle, &row)` fills an inferred row's goal and
+// arrival fields and returns the predicted remainder from frame f (time t); empty if none.
+template <class Predict>
+std::vector<OnlineRow> baseline_rows(const Context& c,
+                                     const TestCase& test,
+                                     const char* method,
+                                     Predict predict) {
   const Recording& a = test.motion.active;
-  const double duration = a.duration();
-  const Vector3 start = palm_point(*c.model, a.positions.col(0));
-  const Vector prior = c.online.prior_or_uniform();
   std::vector<OnlineRow> rows;
-  for (const double fraction : options.fractions) {
+  for (const double fraction : c.options->fractions) {
     const Index f = fraction_frame(a, fraction);
     const double t = a.time[size_t(f)];
     for (const bool oracle : {false, true}) {
       const auto t0 = Clock::now();
-      OnlineRow r = base_row("min-jerk", oracle, test, 0, fraction);
-      Vector3 p, v, acc;
-      palm_state(*c.model, a, f, &p, &v, &acc);
-      Vector3 goal = test.goal;
-      double remaining = duration - t;
-      if (!oracle) {
-        const Vector post =
-            goal_posterior(prior, straight_deltas(c.online.goals, p, start), c.straight_beta);
-        Index best = 0;
-        post.maxCoeff(&best);
-        goal = c.online.goals[size_t(best)].position;
-        remaining = c.online.duration.remaining((goal - p).norm(), v.norm(), t);
-        r.goal_correct = int(best) == test.truth;
-        r.goal_probability = test.truth >= 0 ? post[test.truth] : 0.0;
-        r.brier = brier(post, test.truth);
-      } else {
+      OnlineRow r = base_row(method, oracle, test, 0, fraction);
+      if (oracle) {
         r.goal_correct = 1;
         r.goal_probability = 1.0;
       }
-      r.arrival_error_s = t + remaining - duration;
-      remaining = std::max(remaining, 0.02);
-      const int n = int(std::max<long long>(2, std::llround(remaining / 0.01))) + 1;
-      Trajectory predicted;
-      try {
-        const Matrix path = quintic_to_rest(p, v, acc, goal, remaining, n);
-        predicted = track_palm(*c.model, a.positions.col(f), path, remaining / double(n - 1),
-                               limits_including(test.limits, a.positions.col(f), 0.01));
-      } catch (const InputError&) {
-        predicted = Trajectory{};
-      }
+      const Trajectory predicted = predict(f, t, oracle, &r);
       r.latency_ms = since(t0) * 1e3;
       score_remainder(*c.model, a, f, predicted, &r);
       rows.push_back(r);
@@ -282,8 +261,41 @@ std::vector<OnlineRow> min_jerk_rows(const Context& c, const TestCase& test) {
   return rows;
 }
 
+std::vector<OnlineRow> min_jerk_rows(const Context& c, const TestCase& test) {
+  const Recording& a = test.motion.active;
+  const double duration = a.duration();
+  const Vector3 start = palm_point(*c.model, a.positions.col(0));
+  const Vector prior = c.online.prior_or_uniform();
+  return baseline_rows(c, test, "min-jerk", [&](Index f, double t, bool oracle, OnlineRow* r) {
+    Vector3 p, v, acc;
+    palm_state(*c.model, a, f, &p, &v, &acc);
+    Vector3 goal = test.goal;
+    double remaining = duration - t;
+    if (!oracle) {
+      const Vector post =
+          goal_posterior(prior, straight_deltas(c.online.goals, p, start), c.straight_beta);
+      Index best = 0;
+      post.maxCoeff(&best);
+      goal = c.online.goals[size_t(best)].position;
+      remaining = c.online.duration.remaining((goal - p).norm(), v.norm(), t);
+      r->goal_correct = int(best) == test.truth;
+      r->goal_probability = test.truth >= 0 ? post[test.truth] : 0.0;
+      r->brier = brier(post, test.truth);
+    }
+    r->arrival_error_s = t + remaining - duration;
+    remaining = std::max(remaining, 0.02);
+    const int n = int(std::max<long long>(2, std::llround(remaining / 0.01))) + 1;
+    try {
+      const Matrix path = quintic_to_rest(p, v, acc, goal, remaining, n);
+      return track_palm(*c.model, a.positions.col(f), path, remaining / double(n - 1),
+                        limits_including(test.limits, a.positions.col(f), 0.01));
+    } catch (const InputError&) {
+      return Trajectory{};
+    }
+  });
+}
+
 std::vector<OnlineRow> gmm_rows(const Context& c, const TestCase& test) {
-  const OnlineExperimentOptions& options = *c.options;
   const GmmGmrModel& gmm = *c.gmm;
   const Recording& a = test.motion.active;
   const double duration = a.duration();
@@ -297,70 +309,57 @@ std::vector<OnlineRow> gmm_rows(const Context& c, const TestCase& test) {
     }
     class_goal.push_back(goal);
   }
-  std::vector<OnlineRow> rows;
-  for (const double fraction : options.fractions) {
-    const Index f = fraction_frame(a, fraction);
-    const double t = a.time[size_t(f)];
-    for (const bool oracle : {false, true}) {
-      const auto t0 = Clock::now();
-      OnlineRow r = base_row("gmm-gmr", oracle, test, 0, fraction);
-      Vector3 p, v, acc;
-      palm_state(*c.model, a, f, &p, &v, &acc);
-      double total = duration;
-      int label = test.goal_class;
-      if (!oracle) {
-        double remaining = 0;
-        for (size_t g = 0; g < c.online.goals.size(); ++g) {
-          remaining += prior[Index(g)] * c.online.duration.remaining(
-                                             (c.online.goals[g].position - p).norm(), v.norm(), t);
-        }
-        total = t + remaining;
-        Motion prefix;
-        prefix.times.resize(f + 1);
-        for (Index i = 0; i <= f; ++i) prefix.times[i] = a.time[size_t(i)];
-        prefix.positions = a.positions.leftCols(f + 1);
-        const Vector ll = gmm.class_log_likelihoods(
-            gmm_gmr_prefix_points(prefix, total, gmm.num_points()), nullptr);
-        Vector post = (ll.array() - ll.maxCoeff()).exp();
-        post /= post.sum();
-        Index best = 0;
-        post.maxCoeff(&best);
-        label = gmm.labels()[size_t(best)];
-        Vector goal_p = Vector::Zero(Index(c.online.goals.size()));
-        for (size_t k = 0; k < class_goal.size(); ++k) {
-          if (class_goal[k] >= 0) goal_p[class_goal[k]] += post[Index(k)];
-        }
-        r.goal_correct = class_goal[size_t(best)] == test.truth;
-        r.goal_probability = test.truth >= 0 ? goal_p[test.truth] : 0.0;
-        r.brier = brier(goal_p, test.truth);
-      } else {
-        r.goal_correct = 1;
-        r.goal_probability = 1.0;
+  return baseline_rows(c, test, "gmm-gmr", [&](Index f, double t, bool oracle, OnlineRow* r) {
+    Vector3 p, v, acc;
+    palm_state(*c.model, a, f, &p, &v, &acc);
+    double total = duration;
+    int label = test.goal_class;
+    if (!oracle) {
+      double remaining = 0;
+      for (size_t g = 0; g < c.online.goals.size(); ++g) {
+        remaining += prior[Index(g)] * c.online.duration.remaining(
+                                           (c.online.goals[g].position - p).norm(), v.norm(), t);
       }
-      r.arrival_error_s = total - duration;
-      Trajectory predicted;
-      const bool fitted =
-          std::find(gmm.labels().begin(), gmm.labels().end(), label) != gmm.labels().end();
-      if (fitted && total > t + 1e-3) {
-        const int n_total = int(std::max<long long>(2, std::llround(total / 0.01))) + 1;
-        const Trajectory mean = gmm.mean_motion(label, a.positions.col(0), total, n_total);
-        const double remaining = total - t;
-        const int n = int(std::max<long long>(2, std::llround(remaining / 0.01))) + 1;
-        predicted.dt = remaining / double(n - 1);
-        predicted.positions.resize(kNumDof, n);
-        const Configuration offset = a.positions.col(f) - sample_trajectory(mean, t);
-        for (int i = 0; i < n; ++i) {
-          const double s = double(i) / double(n - 1);
-          predicted.positions.col(i) =
-              sample_trajectory(mean, t + remaining * s) + (1.0 - min_jerk_timing(s)) * offset;
-        }
+      total = t + remaining;
+      Motion prefix;
+      prefix.times.resize(f + 1);
+      for (Index i = 0; i <= f; ++i) prefix.times[i] = a.time[size_t(i)];
+      prefix.positions = a.positions.leftCols(f + 1);
+      const Vector ll = gmm.class_log_likelihoods(
+          gmm_gmr_prefix_points(prefix, total, gmm.num_points()), nullptr);
+      Vector post = (ll.array() - ll.maxCoeff()).exp();
+      post /= post.sum();
+      Index best = 0;
+      post.maxCoeff(&best);
+      label = gmm.labels()[size_t(best)];
+      Vector goal_p = Vector::Zero(Index(c.online.goals.size()));
+      for (size_t k = 0; k < class_goal.size(); ++k) {
+        if (class_goal[k] >= 0) goal_p[class_goal[k]] += post[Index(k)];
       }
-      r.latency_ms = since(t0) * 1e3;
-      score_remainder(*c.model, a, f, predicted, &r);
-      rows.push_back(r);
+      r->goal_correct = class_goal[size_t(best)] == test.truth;
+      r->goal_probability = test.truth >= 0 ? goal_p[test.truth] : 0.0;
+      r->brier = brier(goal_p, test.truth);
     }
-  }
-  return rows;
+    r->arrival_error_s = total - duration;
+    Trajectory predicted;
+    const bool fitted =
+        std::find(gmm.labels().begin(), gmm.labels().end(), label) != gmm.labels().end();
+    if (fitted && total > t + 1e-3) {
+      const int n_total = int(std::max<long long>(2, std::llround(total / 0.01))) + 1;
+      const Trajectory mean = gmm.mean_motion(label, a.positions.col(0), total, n_total);
+      const double remaining = total - t;
+      const int n = int(std::max<long long>(2, std::llround(remaining / 0.01))) + 1;
+      predicted.dt = remaining / double(n - 1);
+      predicted.positions.resize(kNumDof, n);
+      const Configuration offset = a.positions.col(f) - sample_trajectory(mean, t);
+      for (int i = 0; i < n; ++i) {
+        const double s = double(i) / double(n - 1);
+        predicted.positions.col(i) =
+            sample_trajectory(mean, t + remaining * s) + (1.0 - min_jerk_timing(s)) * offset;
+      }
+    }
+    return predicted;
+  });
 }
 
 std::string number(double x) {
