@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "reachcast/io/recording.hpp"
-#include "support/data.hpp"
+#include "support/pairs.hpp"
 
 namespace reachcast {
 namespace {
@@ -21,23 +21,8 @@ const HumanModel& model() {
 }
 
 const LoadedPair& pair() {
-  static const LoadedPair p = [] {
-    RecordingOptions options;
-    options.model = &model();
-    return load_pair(pair_folders((testing::tro_training() / "human_one").string(),
-                                  (testing::tro_training() / "human_two").string())
-                         .at(7),
-                     options);
-  }();
+  static const LoadedPair p = testing::tro_training_pair(7, model());
   return p;
-}
-
-Motion as_motion(const Recording& r) {
-  Motion m;
-  m.name = r.path;
-  m.times = Eigen::Map<const Vector>(r.time.data(), Index(r.time.size()));
-  m.positions = r.positions;
-  return m;
 }
 
 // The recorded partner, declaring its future known (as a robot following its own plan does).
@@ -49,7 +34,7 @@ class KnownFuturePartner : public RecordedHumanPartner {
 
 // The active person's recorded reach on n evenly spaced waypoints over [t0, t0 + duration].
 Trajectory active_reach(double t0, double duration, int n) {
-  const Motion active = as_motion(pair().active);
+  const Motion active = to_motion(pair().active);
   Trajectory t;
   t.dt = duration / double(n - 1);
   t.positions.resize(kNumDof, n);
@@ -94,7 +79,7 @@ struct PlanCost {
 
 TEST(FeatureCostFactory, AKnownFutureIsForecastAtEveryWaypointAnUnknownOneIsHeld) {
   REACHCAST_REQUIRE_DATA();
-  const Motion partner_motion = as_motion(pair().partner);
+  const Motion partner_motion = to_motion(pair().partner);
   // A plan over the middle of the recording: the partner's future is recorded throughout.
   const double t0 = 0.2 * partner_motion.duration(), duration = 0.7 * partner_motion.duration();
   const int n = 31;
@@ -123,7 +108,7 @@ TEST(FeatureCost, TheStartCollisionProbeFacesThePartnerAtThePlansStart) {
   // The partner's own configuration puts the arm inside the partner's body at the plan's start;
   // the active person's recorded configuration of that instant is clear of it.
   const int n = 21;
-  const Motion partner_motion = as_motion(pair().partner);
+  const Motion partner_motion = to_motion(pair().partner);
   const double t0 = 0.2 * partner_motion.duration(), duration = 0.7 * partner_motion.duration();
   const auto known = std::make_shared<KnownFuturePartner>(model(), partner_motion);
   PlanCost setup(known, t0, duration, n);
@@ -131,7 +116,7 @@ TEST(FeatureCost, TheStartCollisionProbeFacesThePartnerAtThePlansStart) {
   auto ws = cost->make_workspace(n);
   const Configuration on_partner = sample_motion_at(partner_motion, t0);
   EXPECT_TRUE(cost->in_collision(on_partner, ws.get()));
-  const Configuration own = sample_motion_at(as_motion(pair().active), t0);
+  const Configuration own = sample_motion_at(to_motion(pair().active), t0);
   EXPECT_FALSE(cost->in_collision(own, ws.get()));
 }
 

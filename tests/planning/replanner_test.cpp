@@ -8,6 +8,7 @@
 #include "planning_data.hpp"
 #include "reachcast/baselines/presets.hpp"
 #include "reachcast/pipeline.hpp"
+#include "support/pairs.hpp"
 
 namespace reachcast {
 namespace {
@@ -15,8 +16,7 @@ namespace {
 struct ReachSetup {
   HumanModel model = HumanModel::load_default();
   Scene scene = Scene::load((testing::shared_data() / "tro2016" / "scene.json").string());
-  LoadedPair pair = load_pair(pair_folders((testing::tro_training() / "human_one").string(),
-                                           (testing::tro_training() / "human_two").string())[3]);
+  LoadedPair pair = testing::tro_training_pair(3, model);
   const JointLimits& limits = testing::training_limits(model);
   RecordedReach reach = recorded_reach(model, pair.active, &pair.partner, &scene, limits);
 };

@@ -8,7 +8,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/features/feature_set.hpp"
 #include "reachcast/io/recording.hpp"
-#include "support/data.hpp"
+#include "support/pairs.hpp"
 
 namespace reachcast {
 namespace {
@@ -19,14 +19,7 @@ const HumanModel& model() {
 }
 
 const LoadedPair& pair() {
-  static const LoadedPair p = [] {
-    RecordingOptions options;
-    options.model = &model();
-    return load_pair(pair_folders((testing::tro_training() / "human_one").string(),
-                                  (testing::tro_training() / "human_two").string())
-                         .at(3),
-                     options);
-  }();
+  static const LoadedPair p = testing::tro_training_pair(3, model());
   return p;
 }
 

@@ -22,6 +22,7 @@
 #include "reachcast/io/recording.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "support/data.hpp"
+#include "support/pairs.hpp"
 
 namespace reachcast {
 namespace {
@@ -164,12 +165,7 @@ TEST(RobotPartner, HumanThroughTheRobotInterfaceGivesTheSameDistanceFeatures) {
       "elbow": {"link": "r_elbow_z"}, "shoulder": {"link": "r_shoulder_y1"}})";
   const PartnerMapping mapping = PartnerMapping::parse(identity, "identity.json", robot);
 
-  RecordingOptions reading;
-  reading.model = &model();
-  const LoadedPair pair = load_pair(pair_folders((testing::tro_training() / "human_one").string(),
-                                                 (testing::tro_training() / "human_two").string())
-                                        .at(3),
-                                    reading);
+  const LoadedPair pair = testing::tro_training_pair(3, model());
   const Motion motion = to_motion(pair.partner);
   // The partner's motion as a joint-trajectory table: time, then the URDF's joint names.
   std::vector<std::string> header = {"time"};
