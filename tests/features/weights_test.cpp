@@ -9,7 +9,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
+#include "support/errors.hpp"
 
 #include "reachcast/core/error.hpp"
 #include "reachcast/features/feature_set.hpp"
@@ -36,14 +38,7 @@ void write_text(const fs::path& path, const std::string& text) {
   out << text;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 // ---------------------------------------------------------------------------------------------
 // Normalisation

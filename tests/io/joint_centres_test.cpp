@@ -10,6 +10,7 @@
 #include "reachcast/core/error.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "support/data.hpp"
+#include "support/errors.hpp"
 #include "support/tolerance.hpp"
 
 namespace reachcast {
@@ -24,14 +25,7 @@ const HumanModel& model() {
   return m;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using testing::error_of;
 
 TEST(ReadJointCentreCsv, ReadsUolaAndRejectsBadInput) {
   REACHCAST_REQUIRE_DATA();

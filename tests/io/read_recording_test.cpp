@@ -9,6 +9,7 @@
 
 #include "reachcast/core/error.hpp"
 #include "support/data.hpp"
+#include "support/errors.hpp"
 
 namespace reachcast {
 namespace {
@@ -17,14 +18,7 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using testing::error_of;
 
 std::string write(const std::string& name, const std::string& text) {
   const fs::path dir = fs::temp_directory_path() / "reachcast_io_read_recording_test";

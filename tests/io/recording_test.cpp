@@ -12,6 +12,7 @@
 #include "reachcast/core/random.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "support/data.hpp"
+#include "support/errors.hpp"
 #include "support/tolerance.hpp"
 
 namespace reachcast {
@@ -66,14 +67,7 @@ std::string row(double dt,
   return s;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using testing::error_of;
 
 // Each malformed file gives one line naming the file, the line and (where it
 // applies) the field.
