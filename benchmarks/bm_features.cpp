@@ -1,4 +1,4 @@
-// Full feature evaluation (all 37 terms: smoothness, partner distances, posture, obstacles) of a
+// Full feature evaluation (all 40 features: smoothness, partner distances, posture, obstacles) of a
 // real 100-waypoint T-RO reach with its partner and the table. STOMP evaluates ~15 of these per
 // iteration, so this bounds the cost side of the ≤ 0.5 ms iteration budget (DESIGN.md: ≤ 15 µs
 // each).

@@ -4,7 +4,7 @@
 //
 // The reach is the first T-RO training pair (partner included) with the table scene; the
 // candidate goals are those of the 73 training reaches (one per target box), the duration model
-// is fitted on them, and the cost has all 37 features with learned-like weights (each term's
+// is fitted on them, and the cost has all 40 features with learned-like weights (each term's
 // effective weight 1 / |Φ_k| of the recorded motion). Each benchmark iteration observes the next
 // 0.1 s of the reach and runs one update (the replay restarts, untimed, at the end of the reach).
 // Counters: `median_ms`, `p95_ms` of the timed updates, `goals`.

@@ -5,7 +5,7 @@
 // (BM_StompBare).
 //
 // The reach is the first T-RO training pair (human_one active, human_two the partner held at its
-// first frame) with the table scene. The cost has all 37 features with learned-like weights: each
+// first frame) with the table scene. The cost has all 40 features with learned-like weights: each
 // term's effective weight is 1 / |Φ_k| of the recorded motion, so every term contributes about 1
 // (the obstacle term keeps its hand-set weight 1000).
 //
@@ -39,7 +39,7 @@ struct Fixture {
                                            (testing::tro_training() / "human_two").string())[0]);
   RecordedReach reach = recorded_reach(model, pair.active, &pair.partner, &scene, training_limits);
   JointLimits limits = reach.request.limits;
-  FeatureSet features;  // all 37
+  FeatureSet features;  // all 40
   FeatureContext context;
   Vector weights;
   std::unique_ptr<FeatureCost> cost;
@@ -100,7 +100,7 @@ void run(benchmark::State& state,
       double(iterations), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-// (a) Goal Set STOMP iterations: 20 rollouts, 5 reused, all 37 features, 50 iterations per plan.
+// (a) Goal Set STOMP iterations: 20 rollouts, 5 reused, all 40 features, 50 iterations per plan.
 void BM_StompIteration(benchmark::State& state) {
   const Fixture& f = fixture();
   StompOptions options;

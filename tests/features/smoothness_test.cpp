@@ -20,9 +20,10 @@ using testing::model;
 
 TEST(Smoothness, FixedScalesAreTheReferenceConstants) {
   const SmoothnessTerm term;
-  ASSERT_EQ(term.size(), 8);
-  const double expected[8] = {0.1519,        0.0033, 8.17e-07, 8.65e-11,
-                              32.9508 / 100, 0.3675, 8.43e-04, 9.62e-08};
+  ASSERT_EQ(term.size(), 11);
+  // The reference's eight, then the palm terms with the wrist's scales.
+  const double expected[11] = {0.1519,   0.0033,   8.17e-07, 8.65e-11, 32.9508 / 100, 0.3675,
+                               8.43e-04, 9.62e-08, 0.3675,   8.43e-04, 9.62e-08};
   for (int k = 0; k < term.size(); ++k) {
     EXPECT_EQ(term.fixed_scale(k, Configuration::Constant(2.0)), expected[k]) << term.names()[k];
   }
@@ -81,7 +82,8 @@ TEST(Smoothness, ConstantVelocityLineMatchesHandComputedStencils) {
 }
 
 // Moving only the root pelvis translation translates every joint centre rigidly, so the wrist
-// path is a straight line at the same speed: the task terms follow the same hand computation.
+// and palm paths are straight lines at the same speed: the task terms follow the same hand
+// computation.
 TEST(Smoothness, PelvisTranslationGivesStraightWristLine) {
   ASSERT_EQ(model().joint(dof::kPelvisTransX).type, JointType::prismatic);
   const FeatureSet set;
@@ -109,6 +111,12 @@ TEST(Smoothness, PelvisTranslationGivesStraightWristLine) {
   EXPECT_NEAR(feature(set, phi, "smoothness/task_velocity"), dt * v2 * ((n - 1) + 0.25), 1e-10);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_acceleration"), 2.0 * v2 / (9.0 * dt), 1e-8);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_jerk"), v2 / (18.0 * dt * dt * dt), 1e-6);
+  // The palm's compact differences (s = speed·dt): n velocities s (the first from the history),
+  // then the stop after the last waypoint gives one acceleration −s and the jerks −s, +s at the
+  // last two waypoints.
+  EXPECT_NEAR(feature(set, phi, "smoothness/palm_velocity"), dt * v2 * n, 1e-10);
+  EXPECT_NEAR(feature(set, phi, "smoothness/palm_acceleration"), v2 / dt, 1e-8);
+  EXPECT_NEAR(feature(set, phi, "smoothness/palm_jerk"), 2.0 * v2 / (dt * dt * dt), 1e-5);
 }
 
 // Short histories repeat their oldest configuration; an empty one repeats the first waypoint.
@@ -149,7 +157,8 @@ TEST(Smoothness, ConfigLengthOfKnownSequenceIsSumOfSquaredIncrements) {
 }
 
 // Independent re-implementation of the task-space terms on a random smooth trajectory with
-// history: forward kinematics of every padded configuration, then the stencils written out.
+// history: forward kinematics of every padded configuration, then the stencils written out (the
+// wrist's central ones, the palm's compact ones).
 TEST(Smoothness, TaskTermsMatchDirectImplementation) {
   const FeatureSet set;
   const int n = 15, h = 4;
@@ -172,15 +181,26 @@ TEST(Smoothness, TaskTermsMatchDirectImplementation) {
   t.positions = all.rightCols(n);
   const Vector phi = evaluate(set, t, c);
 
-  std::vector<Vector3> x;  // padded wrist path
+  // Padded paths of the wrist and the palm.
+  std::vector<Vector3> x, palm;
   KinematicsData fk;
   for (int i = h - 3; i < h + n; ++i) {
     forward_kinematics(model(), all.col(i), &fk);
     x.push_back(fk.point(Point::wrist));
+    palm.push_back(fk.point(Point::palm));
   }
-  for (int k = 0; k < 3; ++k) x.push_back(x.back());
-  double length = 0, vel = 0, acc = 0, jerk = 0, cfg_vel = 0;
-  for (int i = 3; i < n + 3; ++i) {
+  for (int k = 0; k < 3; ++k) {
+    x.push_back(x.back());
+    palm.push_back(palm.back());
+  }
+  double length = 0, vel = 0, acc = 0, jerk = 0, palm_vel = 0, palm_acc = 0, palm_jerk = 0;
+  for (int i = 2; i < n + 3; ++i) {  // waypoints −1 … n − 1: the palm's placements
+    const auto& p = palm;            // compact one-sided differences
+    palm_vel += ((p[i + 1] - p[i]) / dt).squaredNorm() * dt;
+    palm_acc += ((p[i + 1] - 2 * p[i] + p[i - 1]) / (dt * dt)).squaredNorm() * dt;
+    palm_jerk +=
+        ((p[i + 2] - 3 * p[i + 1] + 3 * p[i] - p[i - 1]) / (dt * dt * dt)).squaredNorm() * dt;
+    if (i < 3) continue;  // the wrist's central stencils at waypoints 0 … n − 1
     if (i < n + 2) length += (x[i + 1] - x[i]).norm();
     vel += ((x[i + 1] - x[i - 1]) / (2 * dt)).squaredNorm() * dt;
     acc += ((x[i - 2] - x[i - 1] - x[i + 1] + x[i + 2]) / (3 * dt * dt)).squaredNorm() * dt;
@@ -188,14 +208,20 @@ TEST(Smoothness, TaskTermsMatchDirectImplementation) {
         ((-x[i - 3] + x[i - 2] + x[i - 1] - x[i + 1] - x[i + 2] + x[i + 3]) / (6 * dt * dt * dt))
             .squaredNorm() *
         dt;
-    const int j = i - 3 + h;  // column of waypoint i − 3 in `all`
-    const Vector next = j + 1 < h + n ? Vector(all.col(j + 1)) : Vector(all.col(h + n - 1));
-    cfg_vel += ((next - all.col(j - 1)) / (2 * dt)).squaredNorm() * dt;
   }
   EXPECT_NEAR(feature(set, phi, "smoothness/task_length"), length, testing::kRoundoff);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_velocity"), vel, 1e-9 * vel);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_acceleration"), acc, 1e-9 * acc);
   EXPECT_NEAR(feature(set, phi, "smoothness/task_jerk"), jerk, 1e-8 * jerk);
+  EXPECT_NEAR(feature(set, phi, "smoothness/palm_velocity"), palm_vel, 1e-9 * palm_vel);
+  EXPECT_NEAR(feature(set, phi, "smoothness/palm_acceleration"), palm_acc, 1e-9 * palm_acc);
+  EXPECT_NEAR(feature(set, phi, "smoothness/palm_jerk"), palm_jerk, 1e-8 * palm_jerk);
+  double cfg_vel = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = i + h;  // column of waypoint i in `all`
+    const Vector next = j + 1 < h + n ? Vector(all.col(j + 1)) : Vector(all.col(h + n - 1));
+    cfg_vel += ((next - all.col(j - 1)) / (2 * dt)).squaredNorm() * dt;
+  }
   EXPECT_NEAR(feature(set, phi, "smoothness/config_velocity"), cfg_vel, 1e-9 * cfg_vel);
 }
 

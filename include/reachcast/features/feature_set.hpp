@@ -2,13 +2,14 @@
 /// The named, unweighted feature terms Φ(ξ) of a trajectory ξ and their weighted sum w·Φ.
 ///
 /// A FeatureSet is the ordered sum of FeatureTerm objects (term.hpp), built from the registry of
-/// terms (registered_terms()). By default it holds every registered term, 37 features in this
+/// terms (registered_terms()). By default it holds every registered term, 40 features in this
 /// order:
-///  - smoothness (smoothness.hpp): 8 terms, configuration space then task space on the wrist;
+///  - smoothness (smoothness.hpp): 11 terms, configuration space, task space on the wrist, palm;
 ///  - distance (distance.hpp): 16 partner distances `distance/<a>-<b>`, a (active) major;
 ///  - posture (posture.hpp): 12 resting-posture terms `posture/<DoF>`;
 ///  - obstacle (obstacle.hpp): `obstacle/penetration`.
-/// The first 36 are the T-RO 2016 stack (reference §3); each term's header gives its definition.
+/// All but the three palm terms and the obstacle term are the T-RO 2016 stack (reference §3); each
+/// term's header gives its definition.
 ///
 /// Evaluation returns raw Φ. Normalisation lives in the weights: the planner and the learner use
 /// effective weights w_k·scale_k (FeatureWeights::effective_weights), so w·Φ_normalised equals
