@@ -19,6 +19,8 @@ namespace {
 constexpr double kLineSearchAtOptimum = 1e-6;
 // Iterations over which the relative decrease of the objective is measured.
 constexpr int kPast = 5;
+// Restarts of L-BFGS-B from its best iterate after a failed line search.
+constexpr int kLineSearchRestarts = 3;
 
 /// Evaluates the objective for a solver and remembers the best finite point seen, so a failing
 /// solver still returns a finite iterate.
@@ -350,20 +352,35 @@ IocResult learn_weights(const FeatureData& data, const IocOptions& options) {
     param.past = kPast;
     param.delta = options.tolerance;
     param.max_iterations = options.max_iterations;
-    LBFGSpp::LBFGSBSolver<double> solver(param);
     double fx = 0.0;
-    try {
-      result.iterations = solver.minimize(tracker, solution, fx, lower, upper);
-      status = result.iterations >= options.max_iterations ? IocResult::Status::iteration_limit
+    // A failed line search away from the optimum often comes from a stale curvature memory:
+    // restart from the best iterate with a fresh memory while that still lowers the objective.
+    int restarts = 0;
+    for (double previous = std::numeric_limits<double>::infinity();; ++restarts) {
+      LBFGSpp::LBFGSBSolver<double> solver(param);
+      try {
+        result.iterations = solver.minimize(tracker, solution, fx, lower, upper);
+        status = result.iterations >= param.max_iterations ? IocResult::Status::iteration_limit
                                                            : IocResult::Status::converged;
-      result.message = "L-BFGS-B: " + std::string(status == IocResult::Status::converged
-                                                      ? "converged"
-                                                      : "iteration limit reached");
-    } catch (const std::exception& e) {
-      status = IocResult::Status::line_search_failed;
-      result.message = std::string("L-BFGS-B: ") + e.what();
-      result.iterations = tracker.evaluations;  // the solver does not report its count
+        result.message = "L-BFGS-B: " + std::string(status == IocResult::Status::converged
+                                                        ? "converged"
+                                                        : "iteration limit reached");
+        break;
+      } catch (const std::exception& e) {
+        status = IocResult::Status::line_search_failed;
+        result.message = std::string("L-BFGS-B: ") + e.what();
+        result.iterations = tracker.evaluations;  // the solver does not report its count
+      }
+      if (restarts == kLineSearchRestarts || tracker.best_w.size() != n ||
+          !(tracker.best_value < previous) || tracker.evaluations >= options.max_iterations ||
+          residual(tracker.best_w) <= kLineSearchAtOptimum * std::max(1.0, initial_residual)) {
+        break;
+      }
+      previous = tracker.best_value;
+      solution = tracker.best_w;
+      param.max_iterations = options.max_iterations - tracker.evaluations;
     }
+    if (restarts > 0) result.message += detail::concat(" (", restarts, " restart(s))");
   } else {
     result.solver = "owlqn";
     lbfgs_parameter_t param;

@@ -22,9 +22,12 @@
 ///
 /// Stopping: the optimality residual (‖projected gradient‖∞ for the bounded solver, ‖OWL-QN
 /// pseudo-gradient‖ for OWL-QN) below tolerance × max(1, its value at the start), or a relative
-/// decrease of the objective below tolerance over 5 iterations. A solver that stops on a failed
-/// line search or the iteration limit where the residual is already below 1e-6 × max(1, initial
-/// residual) counts as converged (at the optimum, rounding makes the line search fail).
+/// decrease of the objective below tolerance over 5 iterations. After a failed line search away
+/// from the optimum, L-BFGS-B restarts from its best iterate with a fresh curvature memory (at
+/// most 3 times, while the objective still decreases, within max_iterations evaluations in all;
+/// the message counts the restarts). A solver that stops on a failed line search or the iteration
+/// limit where the residual is already below 1e-6 × max(1, initial residual) counts as converged
+/// (at the optimum, rounding makes the line search fail).
 
 #include <map>
 #include <string>
