@@ -179,10 +179,13 @@ TrajectoryMetric::TrajectoryMetric(
   }
 }
 
-TrajectoryMetric TrajectoryMetric::stomp(int num_waypoints, double free_end_ratio, HeldEnd held) {
+TrajectoryMetric TrajectoryMetric::stomp(int num_waypoints,
+                                         double free_end_ratio,
+                                         HeldEnd held,
+                                         SmoothnessOrder order) {
   check_argument(free_end_ratio > 0, "TrajectoryMetric::stomp(): free_end_ratio = ", free_end_ratio,
                  ", expected > 0");
-  return TrajectoryMetric(num_waypoints, SmoothnessOrder::acceleration, EndCondition::free,
+  return TrajectoryMetric(num_waypoints, order, EndCondition::free,
                           int(std::lround(num_waypoints / free_end_ratio)), held);
 }
 

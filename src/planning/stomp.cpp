@@ -16,9 +16,9 @@ namespace {
 TrajectoryMetric make_metric(const StompOptions& o) {
   o.validate();
   if (o.end == EndCondition::free) {
-    return TrajectoryMetric::stomp(o.num_waypoints, o.free_end_ratio, o.held_end);
+    return TrajectoryMetric::stomp(o.num_waypoints, o.free_end_ratio, o.held_end, o.noise_order);
   }
-  return TrajectoryMetric(o.num_waypoints, SmoothnessOrder::acceleration, o.end, 0, o.held_end);
+  return TrajectoryMetric(o.num_waypoints, o.noise_order, o.end, 0, o.held_end);
 }
 
 // One rollout (or the current trajectory) with its per-waypoint costs.
@@ -84,6 +84,8 @@ const OptionTable<StompOptions>& StompOptions::fields() {
         .field("end", &S::end, "the last waypoint: " + enum_choices<EndCondition>())
         .field("held_end", &S::held_end,
                "how the metric meets a held end: " + enum_choices<HeldEnd>())
+        .field("noise_order", &S::noise_order,
+               "derivative of the sampling metric: " + enum_choices<SmoothnessOrder>())
         .field("limits_in_sampling_metric", &S::limits_in_sampling_metric,
                "joint-limit projection in the sampling metric (false: fixed-end metric)")
         .field("use_cost_to_go", &S::use_cost_to_go, "weight rollouts by cost-to-go")
@@ -130,6 +132,9 @@ void StompOptions::validate() const {
         "goal_tolerance > 0");
   check(num_threads >= 0 && num_threads <= kMaxThreads, "num_threads", num_threads,
         "0 (all cores) to 1024");
+  check_option(noise_order == SmoothnessOrder::acceleration || held_end == HeldEnd::at_rest,
+               "stomp.noise_order = jerk with held_end = free-velocity: expected held_end = "
+               "at-rest (a free-velocity end is defined for the acceleration metric only)");
   goal_set_options.validate();
   limit_options.validate();
   ik.validate();

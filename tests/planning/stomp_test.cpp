@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "planning/planning_data.hpp"
+#include "reachcast/baselines/min_jerk.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/parallel.hpp"
 #include "reachcast/planning/feature_cost.hpp"
@@ -303,6 +304,70 @@ TEST_F(StompRealReach, InvalidInputThrows) {
   EXPECT_THROW(stomp.plan(p, *cost_), InputError);
 }
 
+// Palm jerk of a palm path (3 × N) at time step dt, at rest before and after it: the compact third
+// differences of the feature `smoothness/palm_jerk`, written out independently.
+double palm_path_jerk(const Matrix& path, double dt) {
+  const Index n = path.cols();
+  auto at = [&](Index i) -> Vector3 { return path.col(std::clamp<Index>(i, 0, n - 1)); };
+  double sum = 0;
+  for (Index i = -1; i < n; ++i) {
+    sum += (at(i + 2) - 3 * at(i + 1) + 3 * at(i) - at(i - 1)).squaredNorm();
+  }
+  return sum / std::pow(dt, 5);
+}
+
+// The optimiser check of the accuracy work: with a pure palm-jerk cost and matched conditions
+// (the recorded start, goal and duration; start and end at rest), the cost's minimiser is the
+// minimum-jerk palm path (straight, with 10τ³ − 15τ⁴ + 6τ⁵ timing), which the min-jerk baseline
+// tracks. Certified here:
+//  - the quintic is the cost's optimum: its palm jerk is below that of STOMP's seed and plan;
+//  - STOMP, from a configuration-space line whose palm path bows, moves the palm toward the
+//    quintic: nearer to it than the recorded palm is (time-aligned mean distance).
+// How near it gets is the measurement of docs/results.md ("The optimiser check"): not near zero.
+// Noise of the jerk metric at a tenth of the default σ; with STOMP's acceleration-metric noise the
+// three plans keep their seeds.
+TEST_F(StompRealReach, PurePalmJerkCostMovesThePalmTowardTheMinimumJerkPath) {
+  FeatureSetOptions smoothness;
+  smoothness.groups = {"smoothness"};
+  const FeatureSet features(smoothness);
+  Vector weights = Vector::Zero(features.size());
+  weights[features.index("smoothness/palm_jerk")] = 1.0;
+  FeatureContext context;
+  context.model = &model_;
+  const FeatureCost cost(features, context, weights);
+  options_ = StompOptions{};
+  options_.end = EndCondition::free_at_rest;
+  options_.noise_order = SmoothnessOrder::jerk;
+  options_.noise_stddev = 1.5e-4;
+  options_.convergence_tolerance = 0;
+  const GoalSetStomp stomp(model_, options_);
+  const auto files = testing::human_one_files();
+  for (const int f : {4, 11, 27}) {
+    const testing::Reach reach = load_reach(model_, files.at(std::size_t(f)));
+    problem_.start = reach.start;
+    problem_.goal = reach.goal;
+    problem_.duration = reach.duration;
+    const StompResult r = stomp.plan(problem_, cost);
+    ASSERT_TRUE(r.usable()) << r.brief_report();
+    const Index n = r.trajectory.num_waypoints();
+    const Matrix quintic = min_jerk_palm_path(palm(model_, reach.start), reach.goal, int(n));
+    Matrix planned(3, n), recorded(3, n);
+    const Index frames = reach.motion.cols();
+    for (Index i = 0; i < n; ++i) {
+      planned.col(i) = palm(model_, r.trajectory.positions.col(i));
+      const Index frame = std::lround(double(i) * double(frames - 1) / double(n - 1));
+      recorded.col(i) = palm(model_, reach.motion.col(frame));
+    }
+    const double optimum = palm_path_jerk(quintic, r.trajectory.dt);
+    EXPECT_NEAR(palm_path_jerk(planned, r.trajectory.dt), r.cost, 1e-9 * r.cost) << f;
+    EXPECT_LT(optimum, r.cost) << "reach " << f << ": " << r.brief_report();
+    EXPECT_LT(optimum, r.cost_history.front()) << "reach " << f;
+    const double planned_distance = (planned - quintic).colwise().norm().mean();
+    const double recorded_distance = (recorded - quintic).colwise().norm().mean();
+    EXPECT_LT(planned_distance, recorded_distance) << "reach " << f << ": " << r.brief_report();
+  }
+}
+
 TEST(StompOptions, ValidateNamesFieldAndConstraint) {
   StompOptions options;
   options.num_rollouts = 0;
@@ -322,6 +387,10 @@ TEST(StompOptions, ValidateNamesFieldAndConstraint) {
   EXPECT_THROW(options.validate(), OptionError);
   options.num_threads = kMaxThreads;
   EXPECT_NO_THROW(options.validate());
+  options.noise_order = SmoothnessOrder::jerk;
+  EXPECT_NO_THROW(options.validate());
+  options.held_end = HeldEnd::free_velocity;  // defined for the acceleration metric only
+  EXPECT_THROW(options.validate(), OptionError);
 }
 
 }  // namespace

@@ -100,10 +100,12 @@ class TrajectoryMetric {
                    int free_offset = 0,
                    HeldEnd held = HeldEnd::at_rest);
 
-  /// STOMP's metric: acceleration, free_offset = round(N / free_end_ratio) (37 for N = 100).
+  /// STOMP's metric: acceleration (or `order`), free_offset = round(N / free_end_ratio) (37 for
+  /// N = 100).
   static TrajectoryMetric stomp(int num_waypoints,
                                 double free_end_ratio = 2.7,
-                                HeldEnd held = HeldEnd::at_rest);
+                                HeldEnd held = HeldEnd::at_rest,
+                                SmoothnessOrder order = SmoothnessOrder::acceleration);
   /// The IOC goal-set sampler's metric: jerk, free_offset = N.
   static TrajectoryMetric ioc(int num_waypoints);
 

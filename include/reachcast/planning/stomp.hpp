@@ -64,6 +64,9 @@ struct StompOptions {
   /// velocities are kept (the default seed starts and ends at rest, as people do).
   /// `free_velocity` holds only the position: use it when the cost should decide the velocities.
   HeldEnd held_end = HeldEnd::at_rest;
+  /// Derivative of the sampling metric: acceleration (STOMP's) or jerk (smoother noise, whose own
+  /// jerk does not swamp a jerk cost's improvements; needs held_end at_rest).
+  SmoothnessOrder noise_order = SmoothnessOrder::acceleration;
   /// Metric of the joint-limit projection: the sampling metric Σ⁻¹ (true), in which the free end
   /// moves freely, or the fixed-end control-cost block (false), whose nearest feasible point
   /// bulges the interior to pull an end back.
