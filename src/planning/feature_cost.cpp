@@ -1,5 +1,6 @@
 #include "reachcast/planning/feature_cost.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "reachcast/core/assert.hpp"
@@ -113,11 +114,22 @@ FeatureContext FeatureCostFactory::feature_context(const PlanContext& plan) cons
 
 std::unique_ptr<TrajectoryCost> FeatureCostFactory::make(const PlanContext& plan) const {
   std::vector<PartnerState> forecast;
-  if (plan.partner && plan.partner->future_known() && plan.num_waypoints > 1) {
-    const int n = plan.num_waypoints;
+  const int n = plan.num_waypoints;
+  if (plan.partner && n > 1 && plan.partner->future_known()) {
     forecast.reserve(std::size_t(n));
     for (int i = 0; i < n; ++i) {
       forecast.push_back(plan.partner->state_at(plan.time + plan.duration * i / double(n - 1)));
+    }
+  } else if (plan.partner && n > 1 && plan.partner_velocity_horizon > 0 && plan.time > 0) {
+    // Constant velocity from what has been seen: the states at `time` and one window before.
+    const double window = std::min(plan.velocity_window, plan.time);
+    const PartnerState now = plan.partner->state_at(plan.time);
+    const PartnerState before = plan.partner->state_at(plan.time - window);
+    forecast.reserve(std::size_t(n));
+    for (int i = 0; i < n; ++i) {
+      const double ahead =
+          std::min(plan.partner_velocity_horizon, plan.duration * i / double(n - 1));
+      forecast.push_back(extrapolate(before, now, ahead / window));
     }
   }
   return std::make_unique<FeatureCost>(*features_, feature_context(plan), weights_, options_,

@@ -13,6 +13,7 @@ namespace reachcast {
 ReplanOptions ReplanOptions::original_2016() {
   ReplanOptions o;
   o.replan_iterations = 0;
+  o.partner_velocity_horizon = 0.0;
   return o;
 }
 
@@ -25,7 +26,10 @@ const OptionTable<ReplanOptions>& ReplanOptions::fields() {
         .field("history", &S::history, "executed configurations handed to each re-plan")
         .field("output_dt", &S::output_dt, "time step of the executed motion (s)")
         .field("replan_iterations", &S::replan_iterations,
-               "iterations of the re-plans after the first (0 = the plan's cap)");
+               "iterations of the re-plans after the first (0 = the plan's cap)")
+        .field("partner_velocity_horizon", &S::partner_velocity_horizon,
+               "move a partner of unknown future at its current velocity for up to this long "
+               "(s; 0 holds it)");
     return t;
   }();
   return table;
@@ -41,6 +45,9 @@ void ReplanOptions::validate() const {
                ". Violated constraint: 0 < output_dt <= step");
   check_option(replan_iterations >= 0, "ReplanOptions::replan_iterations = ", replan_iterations,
                ". Violated constraint: replan_iterations >= 0");
+  check_option(std::isfinite(partner_velocity_horizon) && partner_velocity_horizon >= 0,
+               "ReplanOptions::partner_velocity_horizon = ", partner_velocity_horizon,
+               ". Violated constraint: partner_velocity_horizon >= 0");
 }
 
 std::string to_string(ReplanStatus status) {
@@ -148,6 +155,8 @@ ReplanResult predict_motion(const GoalSetStomp& stomp,
     plan.time = t;
     plan.duration = remaining;
     plan.num_waypoints = n;
+    plan.partner_velocity_horizon = options.partner_velocity_horizon;
+    plan.velocity_window = options.step;
     plan.history = history_before(executed, request.start, request.history, t,
                                   remaining / double(n - 1), options.history);
     const std::unique_ptr<TrajectoryCost> plan_cost = costs.make(plan);

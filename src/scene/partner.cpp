@@ -11,6 +11,20 @@ const std::array<Point, kNumDistancePoints>& distance_points() {
   return points;
 }
 
+PartnerState extrapolate(const PartnerState& before, const PartnerState& now, double factor) {
+  check_argument(before.capsules.size() == now.capsules.size(),
+                 "extrapolate: the two states have different bodies");
+  PartnerState out = now;
+  for (std::size_t k = 0; k < out.points.size(); ++k) {
+    out.points[k] += factor * (now.points[k] - before.points[k]);
+  }
+  for (std::size_t k = 0; k < out.capsules.size(); ++k) {
+    out.capsules[k].a += factor * (now.capsules[k].a - before.capsules[k].a);
+    out.capsules[k].b += factor * (now.capsules[k].b - before.capsules[k].b);
+  }
+  return out;
+}
+
 PartnerState human_partner_state(const HumanModel& model, const Configuration& q) {
   KinematicsData fk;
   forward_kinematics(model, q, &fk);

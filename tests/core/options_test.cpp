@@ -183,10 +183,10 @@ TEST(Options, TheOriginalProfileChangesOnlyWhatDiffersFrom2016) {
   for (const auto& line : option_lines(ExperimentOptions::original_2016())) {
     if (!line.is_default) changed.push_back(line.key + "=" + line.value);
   }
-  EXPECT_EQ(changed,
-            (std::vector<std::string>{"stomp.limits_in_sampling_metric=false",
-                                      "stomp.seed_timing=uniform", "replan.replan_iterations=0",
-                                      "learn.sampler.limits_in_sampling_metric=false"}));
+  EXPECT_EQ(changed, (std::vector<std::string>{
+                         "stomp.limits_in_sampling_metric=false", "stomp.seed_timing=uniform",
+                         "replan.replan_iterations=0", "replan.partner_velocity_horizon=0",
+                         "learn.sampler.limits_in_sampling_metric=false"}));
 }
 
 TEST(EnumNames, OneTableGivesNamesParsingAndChoices) {

@@ -103,6 +103,57 @@ TEST(FeatureCostFactory, AKnownFutureIsForecastAtEveryWaypointAnUnknownOneIsHeld
   EXPECT_EQ(unknown_count.cost(reach), with_held);
 }
 
+// A partner translated at constant velocity (the pelvis DoFs) moves every point and capsule
+// linearly: extrapolating from two past states gives its true later state, and the factory's
+// forecast of a partner of unknown future is that extrapolation, capped at the horizon.
+TEST(FeatureCostFactory, AnUnknownFutureIsExtrapolatedAtTheCurrentVelocityUpToTheHorizon) {
+  Motion walk;
+  walk.times = Vector::LinSpaced(41, 0.0, 2.0);
+  walk.positions = model().resting_posture().replicate(1, 41);
+  const Vector3 velocity(0.3, -0.2, 0.1);
+  for (int f = 0; f < 41; ++f) {
+    for (int d = 0; d < 3; ++d) {
+      walk.positions(dof::kPelvisTransX + d, f) += velocity[d] * walk.times[f];
+    }
+  }
+  const auto partner = std::make_shared<RecordedHumanPartner>(model(), walk);
+  const PartnerState a = partner->state_at(0.4), b = partner->state_at(0.5);
+  const PartnerState later = partner->state_at(0.9);
+  const PartnerState out = extrapolate(a, b, 4.0);  // 0.4 s ahead of b at b − a per 0.1 s
+  for (int k = 0; k < kNumDistancePoints; ++k) {
+    EXPECT_LT((out.points[k] - later.points[k]).norm(), 1e-12) << k;
+  }
+  ASSERT_EQ(out.capsules.size(), later.capsules.size());
+  for (std::size_t k = 0; k < out.capsules.size(); ++k) {
+    EXPECT_LT((out.capsules[k].a - later.capsules[k].a).norm(), 1e-12) << k;
+    EXPECT_LT((out.capsules[k].b - later.capsules[k].b).norm(), 1e-12) << k;
+    EXPECT_EQ(out.capsules[k].radius, later.capsules[k].radius);
+  }
+
+  // The factory: at t0 = 0.5 with a 0.3 s horizon, waypoint i sees the partner min(0.3, τ_i)
+  // ahead of its state at t0, extrapolated from the window [0.4, 0.5].
+  const double t0 = 0.5, duration = 1.0;
+  const int n = 11;
+  PlanCost extrapolated(partner, t0, duration, n), held(partner, t0, duration, n);
+  extrapolated.plan.partner_velocity_horizon = 0.3;
+  extrapolated.plan.velocity_window = 0.1;
+  std::vector<PartnerState> expected;
+  for (int i = 0; i < n; ++i) {
+    expected.push_back(extrapolate(a, b, std::min(0.3, duration * i / double(n - 1)) / 0.1));
+  }
+  Trajectory reach;
+  reach.dt = duration / double(n - 1);
+  reach.positions = model().resting_posture().replicate(1, n);
+  for (int i = 0; i < n; ++i) reach.positions(dof::kPelvisTransY, i) += 0.8 + 0.01 * i;
+  const double cost = extrapolated.cost(reach);
+  EXPECT_EQ(cost, extrapolated.direct(reach, expected));
+  EXPECT_NE(cost, held.cost(reach));
+  // At the prediction's start there is no past to take a velocity from: held.
+  PlanCost at_start(partner, 0.0, duration, n);
+  at_start.plan.partner_velocity_horizon = 0.3;
+  EXPECT_EQ(at_start.cost(reach), PlanCost(partner, 0.0, duration, n).cost(reach));
+}
+
 TEST(FeatureCost, TheStartCollisionProbeFacesThePartnerAtThePlansStart) {
   REACHCAST_REQUIRE_DATA();
   // The partner's own configuration puts the arm inside the partner's body at the plan's start;

@@ -56,6 +56,10 @@ struct PlanContext {
   /// Waypoints of the plan's trajectories, evenly spaced over `duration` (0 = not known: a
   /// forecasting cost then holds the partner).
   int num_waypoints = 0;
+  /// A partner whose future is not known: moved at its velocity over the last `velocity_window`
+  /// s before `time` for up to this long, then held (0: held at `time` throughout).
+  double partner_velocity_horizon = 0.0;
+  double velocity_window = 0.1;
   /// kNumDof × H configurations executed before the plan's start, oldest first.
   Matrix history;
 };

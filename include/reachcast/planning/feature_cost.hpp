@@ -57,10 +57,12 @@ class FeatureCost : public TrajectoryCost {
   FeatureCostOptions options_;
 };
 
-/// The feature cost of each plan: the partner at the plan's start, held over the plan (a recorded
-/// human, whose future the predictor does not know) or forecast at every waypoint from its known
-/// future (Partner::future_known, e.g. a robot following its own trajectory); the plan's history
-/// and goal obstacle, the default contact rule.
+/// The feature cost of each plan: the partner forecast at every waypoint from its known future
+/// (Partner::future_known, e.g. a robot following its own trajectory); a partner whose future is
+/// not known (a recorded human) extrapolated at its velocity over the last
+/// PlanContext::velocity_window for up to PlanContext::partner_velocity_horizon, or held at the
+/// plan's start (horizon 0, or a plan at time 0 with no past); the plan's history and goal
+/// obstacle, the default contact rule.
 class FeatureCostFactory : public CostFactory {
  public:
   /// @param weights features->size() effective weights.

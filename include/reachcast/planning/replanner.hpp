@@ -28,8 +28,12 @@ struct ReplanOptions {
   /// re-plan starts from the rest of the previous plan and must fit its 0.1 s period: 10
   /// iterations take about 16 ms on one core (docs/decisions.md).
   int replan_iterations = 10;
+  /// A partner whose future is not known (a recorded human) is moved at its current velocity,
+  /// estimated over the last step, for up to this long and then held (s); 0 holds it at its
+  /// current state over each re-plan's horizon, as the 2016 code (docs/decisions.md).
+  double partner_velocity_horizon = 1.0;
 
-  /// The 2016 code: every re-plan runs the plan's iteration cap.
+  /// The 2016 code: every re-plan runs the plan's iteration cap and holds the partner.
   static ReplanOptions original_2016();
 
   static const OptionTable<ReplanOptions>& fields();

@@ -33,6 +33,10 @@ struct PartnerState {
 /// partner_body().
 PartnerState human_partner_state(const HumanModel& model, const Configuration& q);
 
+/// `now` moved on by `factor` times its displacement since `before` (points and capsule ends;
+/// other shapes and the radii as in `now`): constant-velocity extrapolation.
+PartnerState extrapolate(const PartnerState& before, const PartnerState& now, double factor);
+
 /// A partner whose state is known at any time. Implementations are immutable and thread-safe.
 class Partner {
  public:
