@@ -846,23 +846,36 @@ std::string palm_paths_svg(const PathPlot& plot) {
 }
 
 std::string condition_means_table(const ExperimentResult& result) {
-  std::map<std::string, std::vector<double>> task, joints;
-  std::vector<std::string> order;
+  std::vector<std::string> methods;
   for (const auto& row : result.rows) {
-    const std::string key = row.method + (row.replan ? " (re-planning)" : "");
-    if (!task.count(key)) order.push_back(key);
-    task[key].push_back(row.scores.dtw_task);
-    joints[key].push_back(row.scores.dtw_joints);
+    if (std::find(methods.begin(), methods.end(), row.method) == methods.end()) {
+      methods.push_back(row.method);
+    }
   }
-  char line[96];
-  std::snprintf(line, sizeof line, "%-30s%12s%12s\n", "method", "DTW task", "DTW joints");
-  std::string out = line;
-  for (const auto& key : order) {
-    std::snprintf(line, sizeof line, "%-30s%12.2f%12.2f\n", key.c_str(), summarize(task[key]).mean,
-                  summarize(joints[key]).mean);
-    out += line;
+  char line[128];
+  std::snprintf(line, sizeof line, "%-40s%12s%12s\n", "method", "DTW task", "DTW joints");
+  std::string out = line, identical;
+  const auto groups = identical_method_groups(result.rows, methods);
+  for (const bool replan : {false, true}) {
+    for (const auto& group : groups) {
+      const std::string& m = group.front();
+      const Summary task = condition_summary(result.rows, m, replan, 0);
+      if (task.count == 0) continue;
+      std::string label = m;  // the others are named below the table
+      if (group.size() > 1) label += " (+" + std::to_string(group.size() - 1) + " identical)";
+      if (group.size() > 1 && !replan) {
+        std::string names;
+        for (const auto& member : group) names += (names.empty() ? "" : " = ") + member;
+        identical += "identical scores: " + names + "\n";
+      }
+      if (replan) label += " (re-planning)";
+      if (label.size() < 40) label.resize(40, ' ');
+      std::snprintf(line, sizeof line, "%12.2f%12.2f\n", task.mean,
+                    condition_summary(result.rows, m, replan, 1).mean);
+      out += label + line;
+    }
   }
-  return out;
+  return out + identical;
 }
 
 }  // namespace reachcast

@@ -99,6 +99,24 @@ TEST(Report, IdenticalVariantsCollapseIntoOneRowWithTheReason) {
   EXPECT_EQ(lines(scores_csv(result.rows)).size(), result.rows.size() + 1);
 }
 
+// The demo's terminal table: one line per distinct condition, twins labelled, means as computed.
+TEST(Report, MeansTableShowsIdenticalVariantsOnce) {
+  ExperimentResult result;
+  result.rows = rows_with_twins();
+  const auto table = lines(condition_means_table(result));
+  ASSERT_EQ(table.size(), 5u);  // header, gmm-a + gmm-b, gmm-c, min-jerk, the names of the twins
+  EXPECT_THAT(table[1], HasSubstr("gmm-a (+1 identical)"));
+  EXPECT_EQ(table[4], "identical scores: gmm-a = gmm-b");
+  EXPECT_THAT(table[2], HasSubstr("gmm-c "));
+  EXPECT_THAT(table[3], HasSubstr("min-jerk "));
+  EXPECT_THAT(table[3], HasSubstr("35.00"));  // mean task DTW of 30 and 40
+  EXPECT_THAT(table[3], HasSubstr("36.00"));  // and of the joint DTW, 31 and 41
+  for (const auto& l : table) EXPECT_THAT(l, Not(HasSubstr("re-planning")));
+  result.rows.push_back(row("ioc", "m1", 1, -1));
+  result.rows.back().replan = true;
+  EXPECT_THAT(condition_means_table(result), HasSubstr("ioc (re-planning)"));
+}
+
 TEST(Report, EveryMetricHasATableIncludingSparc) {
   ExperimentResult result;
   result.rows = rows_with_twins();

@@ -68,8 +68,10 @@ struct ReportContext {
 /// min-jerk comparison, the plots.
 std::string report_markdown(const ReportContext& context, const ExperimentResult& result);
 
-/// Mean DTW per condition as a small fixed-width text table (method, DTW task, DTW joints), in
-/// the rows' order: what the demo prints.
+/// Mean DTW per condition as a small fixed-width text table (method, DTW task, DTW joints): what
+/// the demo prints. Single plans, then re-planning, methods in the rows' order; the methods of one
+/// identical_method_groups() group share the first one's line, labelled "(+k identical)", and a
+/// line after the table names them ("identical scores: a = b = …").
 std::string condition_means_table(const ExperimentResult& result);
 
 /// Box plot with the individual values (strip) of one DTW metric per condition.
