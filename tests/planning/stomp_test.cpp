@@ -316,13 +316,43 @@ double palm_path_jerk(const Matrix& path, double dt) {
   return sum / std::pow(dt, 5);
 }
 
+// Minimiser of palm_path_jerk over the paths from `from` to `to`: the cost is a sum over the three
+// coordinates of one quadratic in the interior values, so the minimiser is the straight path with
+// the timing s (s₀ = 0, s_{N−1} = 1) that minimises the compact third differences of s: a linear
+// least squares problem, solved here densely. (The sampled quintic is the continuous minimiser; on
+// 100 waypoints the discrete one is lower.)
+Matrix minimum_palm_jerk_path(const Vector3& from, const Vector3& to, Index n) {
+  const Index rows = n + 1, vars = n - 2;
+  Matrix a = Matrix::Zero(rows, vars);
+  Vector rhs = Vector::Zero(rows);
+  const double taps[4] = {-1, 3, -3, 1};  // s(i−1), s(i), s(i+1), s(i+2)
+  for (Index r = 0; r < rows; ++r) {
+    for (int t = 0; t < 4; ++t) {
+      const Index j = std::clamp<Index>(r - 2 + t, 0, n - 1);
+      if (j == 0) continue;  // s₀ = 0
+      if (j == n - 1)
+        rhs[r] -= taps[t];  // s_{N−1} = 1
+      else
+        a(r, j - 1) += taps[t];
+    }
+  }
+  const Vector interior = a.colPivHouseholderQr().solve(rhs);
+  Matrix path(3, n);
+  for (Index i = 0; i < n; ++i) {
+    const double s = i == 0 ? 0.0 : i == n - 1 ? 1.0 : interior[i - 1];
+    path.col(i) = from + s * (to - from);
+  }
+  return path;
+}
+
 // The optimiser check of the accuracy work: with a pure palm-jerk cost and matched conditions
-// (the recorded start, goal and duration; start and end at rest), the cost's minimiser is the
-// minimum-jerk palm path (straight, with 10τ³ − 15τ⁴ + 6τ⁵ timing), which the min-jerk baseline
-// tracks. Certified here:
-//  - the quintic is the cost's optimum: its palm jerk is below that of STOMP's seed and plan;
+// (the recorded start, goal and duration; start and end at rest), the cost's minimiser is a
+// straight palm path with minimum-jerk timing, near the quintic the min-jerk baseline tracks.
+// Certified here:
+//  - the plan costs no less than that minimiser for its own end points (a lower bound), and the
+//    seed costs more than it (there is something to descend);
 //  - STOMP, from a configuration-space line whose palm path bows, moves the palm toward the
-//    quintic: nearer to it than the recorded palm is (time-aligned mean distance).
+//    minimiser: nearer to it than the recorded palm is (time-aligned mean distance).
 // How near it gets is the measurement of docs/results.md ("The optimiser check"): not near zero.
 // Noise of the jerk metric at a tenth of the default σ; with STOMP's acceleration-metric noise the
 // three plans keep their seeds.
@@ -350,7 +380,6 @@ TEST_F(StompRealReach, PurePalmJerkCostMovesThePalmTowardTheMinimumJerkPath) {
     const StompResult r = stomp.plan(problem_, cost);
     ASSERT_TRUE(r.usable()) << r.brief_report();
     const Index n = r.trajectory.num_waypoints();
-    const Matrix quintic = min_jerk_palm_path(palm(model_, reach.start), reach.goal, int(n));
     Matrix planned(3, n), recorded(3, n);
     const Index frames = reach.motion.cols();
     for (Index i = 0; i < n; ++i) {
@@ -358,12 +387,16 @@ TEST_F(StompRealReach, PurePalmJerkCostMovesThePalmTowardTheMinimumJerkPath) {
       const Index frame = std::lround(double(i) * double(frames - 1) / double(n - 1));
       recorded.col(i) = palm(model_, reach.motion.col(frame));
     }
-    const double optimum = palm_path_jerk(quintic, r.trajectory.dt);
-    EXPECT_NEAR(palm_path_jerk(planned, r.trajectory.dt), r.cost, 1e-9 * r.cost) << f;
-    EXPECT_LT(optimum, r.cost) << "reach " << f << ": " << r.brief_report();
-    EXPECT_LT(optimum, r.cost_history.front()) << "reach " << f;
-    const double planned_distance = (planned - quintic).colwise().norm().mean();
-    const double recorded_distance = (recorded - quintic).colwise().norm().mean();
+    const double dt = r.trajectory.dt;
+    const Matrix bound = minimum_palm_jerk_path(planned.col(0), planned.col(n - 1), n);
+    const Matrix optimum = minimum_palm_jerk_path(planned.col(0), reach.goal, n);
+    const Matrix quintic = min_jerk_palm_path(planned.col(0), reach.goal, int(n));
+    EXPECT_LT(palm_path_jerk(optimum, dt), palm_path_jerk(quintic, dt)) << f;
+    EXPECT_NEAR(palm_path_jerk(planned, dt), r.cost, 1e-9 * r.cost) << f;
+    EXPECT_LE(palm_path_jerk(bound, dt), r.cost) << "reach " << f << ": " << r.brief_report();
+    EXPECT_LT(palm_path_jerk(optimum, dt), r.cost_history.front()) << "reach " << f;
+    const double planned_distance = (planned - optimum).colwise().norm().mean();
+    const double recorded_distance = (recorded - optimum).colwise().norm().mean();
     EXPECT_LT(planned_distance, recorded_distance) << "reach " << f << ": " << r.brief_report();
   }
 }
