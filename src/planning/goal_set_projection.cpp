@@ -1,5 +1,6 @@
 #include "reachcast/planning/goal_set_projection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -43,6 +44,10 @@ const OptionTable<GoalSetOptions>& GoalSetOptions::fields() {
         .field("backtracking", &S::backtracking, "halve steps that do not reduce the error")
         .field("max_backtracks", &S::max_backtracks, "halvings per step")
         .field("max_steps", &S::max_steps, "cap on projection steps")
+        .field("stall_window", &S::stall_window,
+               "steps over which a stalled projection is judged (0 = off)")
+        .field("stall_progress", &S::stall_progress,
+               "relative fall of the goal error below which the projection has stalled")
         .field("damping", &S::damping, "damping of the step's normal equations (m^2)")
         .field("max_step", &S::max_step, "largest change of an entry per step (rad or m)")
         .field("movable", &S::movable, "DoFs the projection moves");
@@ -61,6 +66,11 @@ void GoalSetOptions::validate() const {
                ". Violated constraint: max_backtracks >= 0");
   check_option(max_steps >= 0, "GoalSetOptions::max_steps = ", max_steps,
                ". Violated constraint: max_steps >= 0");
+  check_option(stall_window >= 0, "GoalSetOptions::stall_window = ", stall_window,
+               ". Violated constraint: stall_window >= 0");
+  check_option(std::isfinite(stall_progress) && stall_progress >= 0 && stall_progress < 1,
+               "GoalSetOptions::stall_progress = ", stall_progress,
+               ". Violated constraint: 0 <= stall_progress < 1");
   check_option(std::isfinite(damping) && damping >= 0, "GoalSetOptions::damping = ", damping,
                ". Violated constraint: damping >= 0");
   check_option(std::isfinite(max_step) && max_step > 0, "GoalSetOptions::max_step = ", max_step,
@@ -167,6 +177,9 @@ GoalSetResult GoalSetProjection::project(Eigen::Ref<Matrix> positions,
   GoalSetResult result;
   Vector3 e;
   Configuration v;
+  // Stall test: every stall_window steps, the smallest error so far against the one at the
+  // previous check.
+  double smallest = INFINITY, anchor = INFINITY;
   while (true) {
     if (limit_projection) {
       const JointLimitResult lr = limit_projection->project(positions, *limits, &ws->limits);
@@ -186,6 +199,20 @@ GoalSetResult GoalSetProjection::project(Eigen::Ref<Matrix> positions,
     if (result.steps >= options_.max_steps) {
       result.status = GoalSetStatus::max_steps;
       break;
+    }
+    smallest = std::min(smallest, result.goal_error);
+    if (options_.stall_window > 0 && result.steps % options_.stall_window == 0) {
+      if (smallest > (1.0 - options_.stall_progress) * anchor) {
+        result.status = GoalSetStatus::stalled;
+        char buffer[160];
+        std::snprintf(buffer, sizeof buffer,
+                      "the goal error fell by less than %g %% in %d steps; the goal may be out "
+                      "of reach",
+                      100 * options_.stall_progress, options_.stall_window);
+        result.message = buffer;
+        break;
+      }
+      anchor = smallest;
     }
     const double v_max = v.cwiseAbs().maxCoeff();
     if (!(v_max > 0.0)) {

@@ -1,6 +1,7 @@
 #include "reachcast/planning/goal_set_projection.hpp"
 
 #include <cmath>
+#include <iostream>
 
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
@@ -226,6 +227,44 @@ TEST(GoalSetProjection, LinearizedStepSolvesTheEqualityConstrainedQp) {
         EXPECT_EQ(delta.row(d).cwiseAbs().maxCoeff(), 0.0);
       }
     }
+  }
+}
+
+// A goal out of reach within the limits (the shoulder held near its start): the error creeps
+// toward its constrained minimum, and the stall test stops well before the step cap with almost
+// the error the cap would reach.
+TEST_F(GoalSetProjectionTest, StallTestStopsAnUnreachableGoalEarlyAtNearlyTheCapsError) {
+  JointLimits limits = limits_;
+  const DofMask movable = arm_dofs();
+  int held = 0;
+  for (int d = 0; d < kNumDof && held < 3; ++d) {  // the first three movable DoFs
+    if (!movable[d]) continue;
+    limits.bounded[d] = true;
+    limits.lower[d] = reach_.start[d] - 0.02;
+    limits.upper[d] = reach_.start[d] + 0.02;
+    ++held;
+  }
+  const JointLimitProjection limit_projection(metric_.fixed_end_precision());
+  GoalSetOptions no_stall;
+  no_stall.stall_window = 0;
+  const GoalSetProjection capped(model_, metric_, no_stall);
+  const GoalSetProjection stalling(model_, metric_);
+  auto ws = capped.make_workspace();
+  Matrix to_cap = positions_;
+  const GoalSetResult cap = capped.project(to_cap, reach_.goal, &limits, &limit_projection, &ws);
+  ASSERT_EQ(cap.status, GoalSetStatus::max_steps) << cap.brief_report();
+  ASSERT_GT(cap.goal_error, 0.01) << "the goal is not out of reach";
+  Matrix to_stall = positions_;
+  const GoalSetResult stall =
+      stalling.project(to_stall, reach_.goal, &limits, &limit_projection, &ws);
+  EXPECT_EQ(stall.status, GoalSetStatus::stalled) << stall.brief_report();
+  EXPECT_FALSE(stall.usable());
+  EXPECT_LE(stall.steps, no_stall.max_steps / 4) << stall.brief_report();
+  EXPECT_LE(stall.goal_error, 1.05 * cap.goal_error)
+      << stall.brief_report() << " against " << cap.brief_report();
+  EXPECT_NE(stall.brief_report().find("out of reach"), std::string::npos);
+  for (int i = 1; i < 100; ++i) {
+    EXPECT_TRUE(limits.contains(to_stall.col(i), 1e-9)) << "waypoint " << i;
   }
 }
 

@@ -36,6 +36,11 @@ struct GoalSetOptions {
   int max_backtracks = 10;
   /// Cap on projection steps (the original: 200).
   int max_steps = 200;
+  /// Stop as `stalled` when the smallest goal error so far fell by less than the fraction
+  /// stall_progress over the last stall_window steps: the goal is out of reach within the
+  /// limits, and more steps only creep (0 = off: run to max_steps, as the original).
+  int stall_window = 10;
+  double stall_progress = 0.01;
   /// Regulariser λ of (s J Jᵀ + λI), m² (the original: 1e−4).
   double damping = 1e-4;
   /// Largest change of any entry of ξ in one step (rad or m); larger steps are scaled down.
@@ -51,7 +56,7 @@ struct GoalSetOptions {
 enum class GoalSetStatus {
   converged,      ///< palm within tolerance of the goal
   max_steps,      ///< step cap reached
-  stalled,        ///< no step reduces the goal error (limits or singular arm)
+  stalled,        ///< the goal error stopped falling (goal out of reach, limits, singular arm)
   limits_failed,  ///< the joint-limit projection failed
 };
 std::string to_string(GoalSetStatus status);
