@@ -136,6 +136,16 @@ void FeatureSet::evaluate(const Trajectory& trajectory,
   evaluate_impl(trajectory, context, nullptr, workspace, nullptr, phi);
 }
 
+bool FeatureSet::evaluate_unless(const Trajectory& trajectory,
+                                 const FeatureContext& context,
+                                 FeatureWorkspace* workspace,
+                                 Eigen::Ref<Vector> phi,
+                                 const RejectTest& reject) const {
+  bool rejected = false;
+  evaluate_impl(trajectory, context, nullptr, workspace, nullptr, phi, &reject, &rejected);
+  return !rejected;
+}
+
 double FeatureSet::evaluate_weighted(const Trajectory& trajectory,
                                      const FeatureContext& context,
                                      const Vector& weights,
@@ -155,7 +165,9 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
                                  const double* weights,
                                  FeatureWorkspace* workspace,
                                  double* per_waypoint,
-                                 Eigen::Ref<Vector> phi) const {
+                                 Eigen::Ref<Vector> phi,
+                                 const RejectTest* reject,
+                                 bool* rejected) const {
   check_argument(context.model != nullptr, "FeatureSet::evaluate: FeatureContext.model is null");
   check_argument(workspace != nullptr, "FeatureSet::evaluate: workspace is null");
   check_argument(trajectory.positions.rows() == kNumDof, "FeatureSet::evaluate: trajectory has ",
@@ -209,14 +221,31 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
   TermOutput out;
   out.in_collision = &ws.in_collision;
   out.penetration = ws.penetration.data();
-  for (int t = 0; t < num_terms; ++t) {
-    if (!ws.active[std::size_t(t)]) continue;
+  auto evaluate_term = [&](int t) {
     const FeatureTerm& term = *terms_[std::size_t(t)];
     const int offset = offsets_[std::size_t(t)];
     out.phi = phi.data() + offset;
     out.per_waypoint = term.split() == FeatureTerm::Split::per_waypoint ? per_waypoint : nullptr;
     term.evaluate(context, ws.kinematics, weights ? weights + offset : nullptr,
                   ws.terms[std::size_t(t)].get(), out);
+  };
+  if (reject) {
+    // The collision-checking terms first, then the test: a rejected trajectory skips the rest.
+    // Terms write disjoint entries of Φ, so the order changes no value.
+    for (int t = 0; t < num_terms; ++t) {
+      if (ws.active[std::size_t(t)] && terms_[std::size_t(t)]->checks_collisions()) {
+        evaluate_term(t);
+      }
+    }
+    if ((*reject)(ws)) {
+      *rejected = true;
+      return 0.0;
+    }
+  }
+  for (int t = 0; t < num_terms; ++t) {
+    if (!ws.active[std::size_t(t)]) continue;
+    if (reject && terms_[std::size_t(t)]->checks_collisions()) continue;  // done above
+    evaluate_term(t);
   }
   if (!per_waypoint) return 0.0;
 

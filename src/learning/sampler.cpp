@@ -283,6 +283,9 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
       };
       const int d = begin + item / samples;
       const int s = item % samples;
+      const FeatureSet::RejectTest collides = [&](const FeatureWorkspace& f) {
+        return f.in_collision && !penetrates_like_demo(d);
+      };
       const Demonstration& demo = demonstrations[size_t(d)];
       const Matrix& xi = demo.trajectory.positions;
       Slot& slot = slots[size_t(item)];
@@ -312,8 +315,8 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
           }
           palm_after = gr.goal_error;
         }
-        features.evaluate(w.trajectory, contexts[size_t(d)], &w.features, phi.col(item));
-        if (w.features.in_collision && !penetrates_like_demo(d)) {
+        if (!features.evaluate_unless(w.trajectory, contexts[size_t(d)], &w.features, phi.col(item),
+                                      collides)) {
           ++slot.counts.rejected_collision;
           continue;
         }

@@ -169,6 +169,54 @@ TEST(FeatureSet, DisabledGroupsKeepTheOtherValues) {
   EXPECT_GT(b.head(full.terms()[std::size_t(full.find_group("distance"))]->size()).sum(), 0.0);
 }
 
+// The gated evaluation: a rejected trajectory keeps only the collision terms' values (and the
+// collision result the test saw); an accepted one equals evaluate() exactly.
+TEST(FeatureSet, EvaluateUnlessSkipsTheOtherTermsOnlyWhenRejected) {
+  const FeatureSet set;
+  KinematicsData fk;
+  forward_kinematics(model(), model().resting_posture(), &fk);
+  const Scene scene({box_at(fk.point(Point::palm), Vector3(0.1, 0.1, 0.1))});  // the palm is in it
+  FeatureContext c = base_context();
+  c.scene = &scene;
+  Configuration p = model().resting_posture();
+  p[dof::kPelvisTransX] += 0.5;
+  c.partner = partner(p);
+  const int n = 20;
+  Trajectory t = constant(model().resting_posture(), n, 0.05);
+  t.positions.row(dof::kElbowZ).setLinSpaced(0.0, 0.6);
+  FeatureWorkspace ws = set.make_workspace(n);
+  Vector full(set.size()), gated(set.size());
+  set.evaluate(t, c, &ws, full);
+  ASSERT_TRUE(ws.in_collision);
+  const std::vector<double> penetration = ws.penetration;
+  const int obstacle = set.find_group("obstacle");
+  const int first = set.offset(obstacle), count = set.terms()[std::size_t(obstacle)]->size();
+
+  int calls = 0;
+  bool saw_collision = false;
+  EXPECT_TRUE(set.evaluate_unless(t, c, &ws, gated, [&](const FeatureWorkspace& f) {
+    ++calls;
+    saw_collision = f.in_collision;
+    return false;
+  }));
+  EXPECT_EQ(calls, 1);
+  EXPECT_TRUE(saw_collision);  // the test runs after the collision term
+  EXPECT_EQ(gated, full);
+  EXPECT_EQ(ws.penetration, penetration);
+
+  gated.setConstant(7.0);
+  EXPECT_FALSE(set.evaluate_unless(t, c, &ws, gated,
+                                   [](const FeatureWorkspace& f) { return f.in_collision; }));
+  EXPECT_EQ(gated.segment(first, count), full.segment(first, count));
+  for (int k = 0; k < set.size(); ++k) {  // skipped terms: zero, not stale
+    if (k < first || k >= first + count) {
+      EXPECT_EQ(gated[k], 0.0) << set.names()[std::size_t(k)];
+    }
+  }
+  EXPECT_EQ(ws.penetration, penetration);
+  EXPECT_TRUE(ws.in_collision);
+}
+
 TEST(FeatureSet, EvaluationDoesNotAllocate) {
 #if !REACHCAST_COUNT_MALLOC
   GTEST_SKIP() << "malloc cannot be interposed in this build (sanitizer or not glibc)";

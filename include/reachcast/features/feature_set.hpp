@@ -15,6 +15,7 @@
 /// effective weights w_k·scale_k (FeatureWeights::effective_weights), so w·Φ_normalised equals
 /// effective_w·Φ and evaluation does not depend on any normalisation.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -125,6 +126,18 @@ class FeatureSet {
                            Eigen::Ref<Vector> per_waypoint,
                            Eigen::Ref<Vector> phi) const;
 
+  /// Decides from the collision-checking terms' results (in_collision, penetration) whether a
+  /// trajectory is rejected.
+  using RejectTest = std::function<bool(const FeatureWorkspace&)>;
+  /// evaluate(), but the collision-checking terms first: when `reject` then returns true, the
+  /// other terms are skipped (their entries of phi are 0) and false is returned. Otherwise phi
+  /// equals evaluate()'s exactly. For samplers that discard colliding trajectories.
+  bool evaluate_unless(const Trajectory& trajectory,
+                       const FeatureContext& context,
+                       FeatureWorkspace* workspace,
+                       Eigen::Ref<Vector> phi,
+                       const RejectTest& reject) const;
+
  private:
   void index_terms();
   double evaluate_impl(const Trajectory& trajectory,
@@ -132,7 +145,9 @@ class FeatureSet {
                        const double* weights,
                        FeatureWorkspace* workspace,
                        double* per_waypoint,
-                       Eigen::Ref<Vector> phi) const;
+                       Eigen::Ref<Vector> phi,
+                       const RejectTest* reject = nullptr,
+                       bool* rejected = nullptr) const;
 
   FeatureSetOptions options_;
   std::vector<std::shared_ptr<const FeatureTerm>> terms_;
