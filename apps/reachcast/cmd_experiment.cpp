@@ -121,7 +121,8 @@ void add_experiment(CLI::App& app) {
       ->capture_default_str();
   onl->add_option("--weights", onl_args->options.weights,
                   "Weights file to use instead of learning (its online model if it has one)");
-  onl->add_option("--methods", onl_args->options.methods, "Methods: ioc, min-jerk, gmm-gmr")
+  onl->add_option("--methods", onl_args->options.methods,
+                  "Methods: ioc, min-jerk, gmm-gmr, nearest-neighbour")
       ->delimiter(',');
   onl->add_option("--iterations", onl_args->options.online.iterations,
                   "STOMP iterations of each warm-started ioc plan")

@@ -151,8 +151,16 @@ void palm_state(
   *a = (*p - 2 * p1 + p2) / (h * h);
 }
 
+/// A training reach for the online nearest neighbour: its palm at every frame, and its goal.
+struct NeighbourReach {
+  Motion motion;
+  Matrix palm;    ///< 3 × frames
+  int goal = -1;  ///< nearest candidate goal of its final palm
+};
+
 struct Context {
   const HumanModel* model = nullptr;
+  std::vector<NeighbourReach> neighbours;
   const Scene* scene = nullptr;
   JointLimits limits;
   FeatureWeights weights;
@@ -362,6 +370,119 @@ std::vector<OnlineRow> gmm_rows(const Context& c, const TestCase& test) {
   });
 }
 
+// Online nearest neighbour: the training reach whose beginning best matches the observed prefix.
+constexpr int kPrefixPoints = 10;      // samples of the prefix compared
+constexpr double kMatchStep = 0.01;    // s, grid of the matched time in the neighbour
+constexpr double kMaxTimeScale = 2.0;  // the neighbour runs at most 2x slower or faster
+
+/// Palm of a neighbour at time t (linear between its frames).
+Vector3 neighbour_palm(const NeighbourReach& r, double t) {
+  const Vector& times = r.motion.times;
+  const Index last = times.size() - 1;
+  if (t <= times[0]) return r.palm.col(0);
+  if (t >= times[last]) return r.palm.col(last);
+  const Index k = Index(std::upper_bound(times.data(), times.data() + last + 1, t) - times.data());
+  const double a = (t - times[k - 1]) / (times[k] - times[k - 1]);
+  return (1 - a) * r.palm.col(k - 1) + a * r.palm.col(k);
+}
+
+struct NeighbourChoice {
+  int reach = -1;
+  double matched = 0.0;  ///< s, the neighbour's time that corresponds to now
+  double score = std::numeric_limits<double>::infinity();
+};
+
+/// Best (reach, matched time) for a prefix sampled at kPrefixPoints times over [0, t]: mean
+/// squared palm distance after moving the neighbour's start onto the prefix's start, with the
+/// neighbour's prefix [0, τ] stretched onto [0, t], τ/t within [1/kMaxTimeScale, kMaxTimeScale].
+/// `goal` ≥ 0 restricts the search to reaches of that goal.
+NeighbourChoice match_prefix(const Context& c, const Matrix& prefix, double t, int goal) {
+  NeighbourChoice best;
+  for (int r = 0; r < int(c.neighbours.size()); ++r) {
+    const NeighbourReach& n = c.neighbours[size_t(r)];
+    if (goal >= 0 && n.goal != goal) continue;
+    const double end = n.motion.duration();
+    const Vector3 shift = prefix.col(0) - n.palm.col(0);
+    // τ on a grid through t itself (a reach matches its own prefix exactly).
+    const double low = t / kMaxTimeScale, high = std::min(end, t * kMaxTimeScale);
+    const int first = int(std::ceil((low - t) / kMatchStep - 1e-9));
+    const int last = int(std::floor((high - t) / kMatchStep + 1e-9));
+    for (int j = first; j <= last; ++j) {
+      const double tau = t + kMatchStep * double(j);
+      double score = 0;
+      for (int k = 1; k < kPrefixPoints; ++k) {
+        const double u = double(k) / double(kPrefixPoints - 1);
+        score += (prefix.col(k) - neighbour_palm(n, tau * u) - shift).squaredNorm();
+      }
+      score /= double(kPrefixPoints - 1);
+      if (score < best.score) best = {r, tau, score};
+    }
+  }
+  return best;
+}
+
+std::vector<OnlineRow> nearest_rows(const Context& c, const TestCase& test) {
+  const Recording& a = test.motion.active;
+  const double duration = a.duration();
+  const int num_goals = int(c.online.goals.size());
+  return baseline_rows(
+      c, test, "nearest-neighbour", [&](Index f, double t, bool oracle, OnlineRow* r) {
+        Matrix prefix(3, kPrefixPoints);
+        for (int k = 0; k < kPrefixPoints; ++k) {
+          prefix.col(k) = palm_at(*c.model, a, t * double(k) / double(kPrefixPoints - 1));
+        }
+        NeighbourChoice choice = match_prefix(c, prefix, t, oracle ? test.truth : -1);
+        if (choice.reach < 0) choice = match_prefix(c, prefix, t, -1);  // no reach of that goal
+        if (choice.reach < 0) return Trajectory{};
+        const NeighbourReach& n = c.neighbours[size_t(choice.reach)];
+        // The neighbour's rest from the matched time, re-timed to the remaining duration (the
+        // duration model toward its goal, as for the other methods; oracle: the true one). Its
+        // start offset onto the observed configuration fades out; oracle rows also fade in the
+        // offset that puts the end on the recorded goal (IK from the neighbour's last
+        // configuration).
+        Vector3 p, v, acc;
+        palm_state(*c.model, a, f, &p, &v, &acc);
+        double remaining = duration - t;
+        if (!oracle) {
+          const Vector3 goal = n.goal >= 0 ? c.online.goals[size_t(n.goal)].position
+                                           : Vector3(n.palm.col(n.palm.cols() - 1));
+          remaining = c.online.duration.remaining((goal - p).norm(), v.norm(), t);
+          Vector post = Vector::Zero(num_goals);
+          if (n.goal >= 0) post[n.goal] = 1.0;
+          r->goal_correct = n.goal == test.truth;
+          r->goal_probability = test.truth >= 0 ? post[test.truth] : 0.0;
+          r->brier = brier(post, test.truth);
+        }
+        r->arrival_error_s = t + remaining - duration;
+        remaining = std::max(remaining, 0.02);
+        const double rest = n.motion.duration() - choice.matched;
+        const Configuration last = n.motion.positions.col(n.motion.num_frames() - 1);
+        Configuration end_offset = Configuration::Zero();
+        if (oracle) {
+          try {
+            end_offset =
+                solve_ik(*c.model, last, test.goal, limits_including(test.limits, last, 0.01))
+                    .configuration -
+                last;
+          } catch (const InputError&) {
+            end_offset.setZero();  // out of reach from there: keep the neighbour's end
+          }
+        }
+        const int steps = int(std::max<long long>(2, std::llround(remaining / 0.01)));
+        Trajectory predicted;
+        predicted.dt = remaining / double(steps);
+        predicted.positions.resize(kNumDof, steps + 1);
+        const Configuration offset =
+            a.positions.col(f) - sample_motion_at(n.motion, choice.matched);
+        for (int i = 0; i <= steps; ++i) {
+          const double s = double(i) / double(steps), w = min_jerk_timing(s);
+          predicted.positions.col(i) = sample_motion_at(n.motion, choice.matched + rest * s) +
+                                       (1.0 - w) * offset + w * end_offset;
+        }
+        return predicted;
+      });
+}
+
 std::string number(double x) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.10g", x);
@@ -454,8 +575,9 @@ void OnlineExperimentOptions::validate() const {
                  ", expected fractions in (0, 1)");
   }
   for (const auto& m : methods) {
-    check_option(m == "ioc" || m == "min-jerk" || m == "gmm-gmr", "methods: '", excerpt(m),
-                 "', expected ioc, min-jerk or gmm-gmr");
+    check_option(m == "ioc" || m == "min-jerk" || m == "gmm-gmr" || m == "nearest-neighbour",
+                 "methods: '", excerpt(m),
+                 "', expected ioc, min-jerk, gmm-gmr or nearest-neighbour");
   }
   online.validate();
 }
@@ -574,6 +696,16 @@ OnlineExperimentResult run_online_experiment(const std::string& train_dir,
     result.warnings.push_back("gmm-gmr skipped: no scene (its goal classes are the scene's boxes)");
   }
 
+  for (const auto& r : actives) {
+    NeighbourReach n;
+    n.motion = to_motion(r);
+    n.palm.resize(3, r.num_frames());
+    for (Index i = 0; i < r.num_frames(); ++i)
+      n.palm.col(i) = palm_point(model, r.positions.col(i));
+    n.goal = nearest_goal(c.online.goals, n.palm.col(r.num_frames() - 1));
+    c.neighbours.push_back(std::move(n));
+  }
+
   std::vector<TestCase> cases(tests.size());
   for (size_t m = 0; m < tests.size(); ++m) {
     cases[m].motion = std::move(tests[m]);
@@ -609,6 +741,8 @@ OnlineExperimentResult run_online_experiment(const std::string& train_dir,
       outputs[size_t(i)] = ioc_rows(c, test, task.motion, task.run);
     } else if (method == "min-jerk") {
       outputs[size_t(i)] = min_jerk_rows(c, test);
+    } else if (method == "nearest-neighbour") {
+      outputs[size_t(i)] = nearest_rows(c, test);
     } else {
       outputs[size_t(i)] = gmm_rows(c, test);
     }

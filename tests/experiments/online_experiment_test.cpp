@@ -52,7 +52,7 @@ TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
   o.threads = 2;
   o.weights = (root / "w.json").string();
   o.fractions = {0.3, 0.7};
-  o.methods = {"ioc", "min-jerk", "gmm-gmr"};
+  o.methods = {"ioc", "min-jerk", "gmm-gmr", "nearest-neighbour"};
   o.online.num_waypoints = 20;
   o.online.first_iterations = 5;
   o.online.iterations = 2;
@@ -61,7 +61,7 @@ TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
       train.string(), test.string(), (testing::shared_data() / "tro2016" / "scene.json").string(),
       model, o, out);
   // ioc: 2 motions × 2 runs × 2 fractions × 2 goal sources; the others once per motion.
-  EXPECT_EQ(r.rows.size(), size_t(16 + 8 + 8));
+  EXPECT_EQ(r.rows.size(), size_t(16 + 8 + 8 + 8));
   std::ifstream in(fs::path(out) / "online.csv");
   std::string header;
   std::getline(in, header);
@@ -88,9 +88,50 @@ TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
       EXPECT_NEAR(row.arrival_error_s, 0.0, 0.03) << row.method;
     }
   }
-  EXPECT_EQ(methods.size(), 3u);
+  EXPECT_EQ(methods.size(), 4u);
   EXPECT_TRUE(fs::exists(fs::path(out) / "report.md"));
   EXPECT_TRUE(fs::exists(fs::path(out) / "weights.json"));
+  fs::remove_all(root);
+}
+
+// A test motion that is also a training reach is its own nearest neighbour: the inferred goal is
+// its own, and with the true remaining time (oracle rows) the predicted remainder is its recorded
+// rest, up to resampling.
+TEST(OnlineExperiment, NearestNeighbourFindsAReachItWasTrainedOn) {
+  REACHCAST_REQUIRE_DATA();
+  const fs::path root =
+      fs::temp_directory_path() / ("reachcast_online_nn_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const fs::path train = pair_folder(root, "train", 0, 12);
+  const fs::path test = pair_folder(root, "test", 5, 2);
+  const FeatureSet set;
+  save_weights(FeatureWeights::from_vector(set, Vector::Ones(set.size())),
+               (root / "w.json").string());
+  OnlineExperimentOptions o;
+  o.threads = 2;
+  o.weights = (root / "w.json").string();
+  o.fractions = {0.2, 0.5, 0.8};
+  o.methods = {"nearest-neighbour", "min-jerk"};
+  o.online.first_iterations = 1;  // the online model's β fit replays the training reaches
+  o.online.iterations = 1;
+  o.online.num_waypoints = 10;
+  const OnlineExperimentResult r = run_online_experiment(
+      train.string(), test.string(), "", HumanModel::load_default(), o, (root / "out").string());
+  int nn = 0;
+  double min_jerk = 0;
+  for (const auto& row : r.rows) {
+    const double per_frame = row.dtw_task_remainder / row.frames_remainder;
+    if (row.method == "min-jerk" && row.goal_source == "oracle") min_jerk += per_frame;
+    if (row.method != "nearest-neighbour") continue;
+    ++nn;
+    EXPECT_EQ(row.goal_correct, 1) << row.motion << " " << row.observed;
+    if (row.goal_source != "oracle") continue;
+    EXPECT_NEAR(row.arrival_error_s, 0.0, 1e-6) << row.motion << " " << row.observed;
+    EXPECT_LT(per_frame, 1e-3) << row.motion << " " << row.observed;  // under 1 mm per frame
+  }
+  EXPECT_EQ(nn, 2 * 3 * 2);
+  // The certificate is not trivially met: min-jerk's oracle remainders are not the recorded ones.
+  EXPECT_GT(min_jerk / (2 * 3), 5e-3);
   fs::remove_all(root);
 }
 

@@ -34,7 +34,7 @@ struct OnlineExperimentOptions {
   /// data unless it has one).
   std::string weights;
   std::vector<double> fractions{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
-  std::vector<std::string> methods{"ioc", "min-jerk", "gmm-gmr"};
+  std::vector<std::string> methods{"ioc", "min-jerk", "gmm-gmr", "nearest-neighbour"};
   /// The paper's regulariser; demonstrations cut every 0.1 s, as the remainders are planned.
   LearnOptions learn = [] {
     LearnOptions o;
