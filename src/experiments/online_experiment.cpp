@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <tuple>
 
 #include "detail/text.hpp"
 #include "reachcast/baselines/gmm_gmr.hpp"
@@ -19,8 +20,10 @@
 #include "reachcast/evaluation/dtw.hpp"
 #include "reachcast/evaluation/motion_samples.hpp"
 #include "reachcast/experiments/experiment.hpp"
+#include "reachcast/experiments/figure.hpp"
 #include "reachcast/experiments/online.hpp"
 #include "reachcast/experiments/report.hpp"
+#include "reachcast/experiments/svg.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/planning/ik.hpp"
 
@@ -501,9 +504,144 @@ double quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, size_t(std::ceil(q * double(v.size())) - 1))];
 }
 
-std::string report(const OnlineExperimentResult& result,
-                   const OnlineExperimentOptions& options,
-                   const std::vector<std::string>& data) {
+/// The report's figures of one method, goal source and observed fraction.
+struct FractionSummary {
+  double rows = 0, accuracy = kNaN, probability = kNaN, logloss = kNaN, brier = kNaN;
+  double task = kNaN, joints = kNaN, arrival = kNaN, arrival_abs = kNaN;
+  double latency_median = kNaN, latency_p95 = kNaN;
+};
+
+FractionSummary summarize(const std::vector<OnlineRow>& rows,
+                          const std::string& method,
+                          const std::string& source,
+                          double fraction) {
+  double n = 0, correct = 0, prob = 0, logloss = 0, brier_sum = 0, task = 0, joints = 0,
+         arrival = 0, arrival_abs = 0, scored = 0;
+  std::vector<double> latency;
+  for (const auto& r : rows) {
+    if (r.method != method || r.goal_source != source || std::abs(r.observed - fraction) > 1e-9) {
+      continue;
+    }
+    n++;
+    correct += r.goal_correct;
+    prob += r.goal_probability;
+    logloss -= std::log(std::max(r.goal_probability, 1e-12));
+    brier_sum += r.brier;
+    if (std::isfinite(r.dtw_task_remainder) && r.frames_remainder > 0) {
+      task += r.dtw_task_remainder / r.frames_remainder;
+      joints += r.dtw_joints_remainder / r.frames_remainder;
+      scored++;
+    }
+    arrival += r.arrival_error_s;
+    arrival_abs += std::abs(r.arrival_error_s);
+    latency.push_back(r.latency_ms);
+  }
+  FractionSummary f;
+  f.rows = n;
+  if (n == 0) return f;
+  f.accuracy = 100 * correct / n;
+  f.probability = prob / n;
+  f.logloss = logloss / n;
+  f.brier = brier_sum / n;
+  f.task = scored > 0 ? task / scored : kNaN;
+  f.joints = scored > 0 ? joints / scored : kNaN;
+  f.arrival = arrival / n;
+  f.arrival_abs = arrival_abs / n;
+  f.latency_median = median(latency);
+  f.latency_p95 = quantile(latency, 0.95);
+  return f;
+}
+
+/// summary[method][source] has one entry per observed fraction.
+using Summaries = std::map<std::string, std::map<std::string, std::vector<FractionSummary>>>;
+
+Summaries summarize_all(const OnlineExperimentResult& result,
+                        const OnlineExperimentOptions& options) {
+  Summaries out;
+  for (const auto& method : options.methods) {
+    for (const std::string source : {"inferred", "oracle"}) {
+      for (const double fraction : options.fractions) {
+        out[method][source].push_back(summarize(result.rows, method, source, fraction));
+      }
+    }
+  }
+  return out;
+}
+
+/// A figure of one panel per (title, y title, source, field) against the observed fraction, one
+/// line per method that has rows.
+Figure fraction_figure(
+    const std::string& name,
+    const std::string& title,
+    const Summaries& summaries,
+    const OnlineExperimentOptions& options,
+    const std::vector<std::tuple<std::string, std::string, std::string, double FractionSummary::*>>&
+        panels) {
+  Figure figure;
+  figure.name = name;
+  figure.title = title;
+  figure.columns = int(std::min<size_t>(panels.size(), 2));
+  for (const auto& [panel_title, y_title, source, field] : panels) {
+    FigurePanel panel;
+    panel.title = panel_title;
+    panel.x_title = "observed fraction";
+    panel.y_title = y_title;
+    for (size_t m = 0; m < options.methods.size(); ++m) {
+      const auto& method = options.methods[m];
+      FigureSeries series;
+      series.name = method;
+      series.colour = std::string(palette_colour(int(m)));
+      const auto& values = summaries.at(method).at(source);
+      for (size_t i = 0; i < options.fractions.size(); ++i) {
+        const double y = values[i].*field;
+        if (values[i].rows == 0 || !std::isfinite(y)) continue;
+        series.x.push_back(options.fractions[i]);
+        series.y.push_back(y);
+      }
+      if (series.x.empty()) continue;
+      FigureSeries dots = series;
+      dots.name.clear();
+      dots.style = "dots";
+      dots.width = 2.5;
+      panel.series.push_back(std::move(series));
+      panel.series.push_back(std::move(dots));
+    }
+    if (!panel.series.empty()) figure.panels.push_back(std::move(panel));
+  }
+  return figure;
+}
+
+std::vector<Figure> online_figures(const Summaries& summaries,
+                                   const OnlineExperimentOptions& options) {
+  using F = FractionSummary;
+  return {
+      fraction_figure(
+          "online-goal", "Goal inference against the observed fraction", summaries, options,
+          {{"goal accuracy", "accuracy (%)", "inferred", &F::accuracy},
+           {"calibration: mean P(true goal)", "P(true goal)", "inferred", &F::probability},
+           {"log-loss", "-ln P(true goal)", "inferred", &F::logloss},
+           {"Brier score", "Brier", "inferred", &F::brier}}),
+      fraction_figure("online-remainder-dtw", "Remainder DTW per recorded frame", summaries,
+                      options,
+                      {{"task space, inferred goal", "DTW / frame (m)", "inferred", &F::task},
+                       {"task space, oracle goal", "DTW / frame (m)", "oracle", &F::task},
+                       {"joint centres, inferred goal", "DTW / frame (m)", "inferred", &F::joints},
+                       {"joint centres, oracle goal", "DTW / frame (m)", "oracle", &F::joints}}),
+      fraction_figure("online-arrival", "Arrival-time error (predicted − recorded end)", summaries,
+                      options,
+                      {{"mean error", "s", "inferred", &F::arrival},
+                       {"mean absolute error", "s", "inferred", &F::arrival_abs}}),
+      fraction_figure("online-latency", "Latency of an update (inferred goal)", summaries, options,
+                      {{"median", "ms", "inferred", &F::latency_median},
+                       {"95th percentile", "ms", "inferred", &F::latency_p95}}),
+  };
+}
+
+std::string report(const OnlineExperimentOptions& options,
+                   const OnlineExperimentResult& result,
+                   const Summaries& summaries,
+                   const std::vector<std::string>& data,
+                   const std::vector<std::string>& plots) {
   std::string md = "# Online prediction\n\n";
   for (const auto& line : data) md += "- " + line + "\n";
   for (const auto& line : result.notes) md += "- " + line + "\n";
@@ -512,40 +650,26 @@ std::string report(const OnlineExperimentResult& result,
       "\nDTW per frame: the remainder's DTW total divided by its recorded frames. Log-loss: "
       "mean −ln P(true goal); Brier: mean Σ_g (P(g) − [g true])². Latency: the update at the "
       "observed fraction (ms).\n";
+  if (!plots.empty()) {
+    md += "\n## Plots\n\n";
+    for (const auto& plot : plots) md += "![" + plot + "](" + plot + ")\n\n";
+    md +=
+        "The data of every figure is in plots/NAME.csv next to its SVG; `python3 "
+        "plots/redraw.py` redraws them with matplotlib.\n";
+  }
   for (const auto& method : options.methods) {
     for (const std::string source : {"inferred", "oracle"}) {
       std::string table;
-      for (const double fraction : options.fractions) {
-        double n = 0, correct = 0, prob = 0, logloss = 0, brier_sum = 0, task = 0, joints = 0,
-               arrival = 0, arrival_abs = 0, scored = 0;
-        std::vector<double> latency;
-        for (const auto& r : result.rows) {
-          if (r.method != method || r.goal_source != source ||
-              std::abs(r.observed - fraction) > 1e-9) {
-            continue;
-          }
-          n++;
-          correct += r.goal_correct;
-          prob += r.goal_probability;
-          logloss -= std::log(std::max(r.goal_probability, 1e-12));
-          brier_sum += r.brier;
-          if (std::isfinite(r.dtw_task_remainder) && r.frames_remainder > 0) {
-            task += r.dtw_task_remainder / r.frames_remainder;
-            joints += r.dtw_joints_remainder / r.frames_remainder;
-            scored++;
-          }
-          arrival += r.arrival_error_s;
-          arrival_abs += std::abs(r.arrival_error_s);
-          latency.push_back(r.latency_ms);
-        }
-        if (n == 0) continue;
-        table += "| " + fixed(fraction, 1) + " | " + std::to_string(int(n)) + " | " +
-                 fixed(100 * correct / n, 1) + " | " + fixed(prob / n, 3) + " | " +
-                 fixed(logloss / n, 3) + " | " + fixed(brier_sum / n, 3) + " | " +
-                 fixed(scored > 0 ? task / scored : kNaN, 4) + " | " +
-                 fixed(scored > 0 ? joints / scored : kNaN, 4) + " | " + fixed(arrival / n, 3) +
-                 " | " + fixed(arrival_abs / n, 3) + " | " + fixed(median(latency), 1) + " | " +
-                 fixed(quantile(latency, 0.95), 1) + " |\n";
+      const auto& values = summaries.at(method).at(source);
+      for (size_t i = 0; i < options.fractions.size(); ++i) {
+        const FractionSummary& f = values[i];
+        if (f.rows == 0) continue;
+        table += "| " + fixed(options.fractions[i], 1) + " | " + std::to_string(int(f.rows)) +
+                 " | " + fixed(f.accuracy, 1) + " | " + fixed(f.probability, 3) + " | " +
+                 fixed(f.logloss, 3) + " | " + fixed(f.brier, 3) + " | " + fixed(f.task, 4) +
+                 " | " + fixed(f.joints, 4) + " | " + fixed(f.arrival, 3) + " | " +
+                 fixed(f.arrival_abs, 3) + " | " + fixed(f.latency_median, 1) + " | " +
+                 fixed(f.latency_p95, 1) + " |\n";
       }
       if (table.empty()) continue;
       md += "\n## " + method + ", " + source + " goal\n\n";
@@ -557,9 +681,6 @@ std::string report(const OnlineExperimentResult& result,
       md += table;
     }
   }
-  md +=
-      "\nPlots are not written by this version of the protocol; the tables above carry the "
-      "figures.\n";
   return md;
 }
 
@@ -770,8 +891,21 @@ OnlineExperimentResult run_online_experiment(const std::string& train_dir,
       "runs: " + std::to_string(options.runs) + " (ioc), seed " + std::to_string(options.seed),
       "wall time: " + detail::clock_text(result.seconds),
   };
-  write_file_atomically((out / "report.md").string(),
-                        relative_paths(report(result, options, data), out.string()));
+  const Summaries summaries = summarize_all(result, options);
+  std::vector<std::string> plots;
+  for (const Figure& figure : online_figures(summaries, options)) {
+    if (figure.panels.empty()) continue;
+    const std::string file = "plots/" + figure.name;
+    write_file_atomically((out / (file + ".svg")).string(), figure_svg(figure));
+    write_file_atomically((out / (file + ".csv")).string(), figure_csv(figure));
+    plots.push_back(file + ".svg");
+  }
+  if (!plots.empty()) {
+    write_file_atomically((out / "plots" / "redraw.py").string(), redraw_script());
+  }
+  write_file_atomically(
+      (out / "report.md").string(),
+      relative_paths(report(options, result, summaries, data, plots), out.string()));
   say("wrote " + out_dir + " (" + std::to_string(result.rows.size()) + " rows)");
   return result;
 }

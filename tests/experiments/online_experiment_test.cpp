@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -90,6 +91,15 @@ TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
   }
   EXPECT_EQ(methods.size(), 4u);
   EXPECT_TRUE(fs::exists(fs::path(out) / "report.md"));
+  std::ifstream report_file(fs::path(out) / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(report_file)),
+                           std::istreambuf_iterator<char>());
+  for (const char* plot :
+       {"online-goal", "online-remainder-dtw", "online-arrival", "online-latency"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / "plots" / (std::string(plot) + ".svg"))) << plot;
+    EXPECT_TRUE(fs::exists(fs::path(out) / "plots" / (std::string(plot) + ".csv"))) << plot;
+    EXPECT_NE(report.find("plots/" + std::string(plot) + ".svg"), std::string::npos) << plot;
+  }
   EXPECT_TRUE(fs::exists(fs::path(out) / "weights.json"));
   fs::remove_all(root);
 }
