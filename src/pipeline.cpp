@@ -108,7 +108,8 @@ TrainingData load_training(const std::string& active_dir,
   RecordingOptions reading;
   reading.model = &model;
   TrainingData data;
-  for (const auto& p : pair_folders(active_dir, partner_dir)) {
+  for (const auto& p : partner_dir.empty() ? single_recordings(active_dir)
+                                           : pair_folders(active_dir, partner_dir)) {
     data.pairs.push_back(load_pair(p, reading));
   }
   if (!limits_path.empty()) {

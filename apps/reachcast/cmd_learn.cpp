@@ -25,9 +25,9 @@ void add_learn(CLI::App& app) {
                   "Folder of the predicted person's recordings (e.g. training/human_one)")
       ->required();
   cmd->add_option("--partners", args->partners,
-                  "Folder of the partner's recordings, paired by frame-range prefix")
-      ->required();
-  cmd->add_option("--scene", args->scene, "Scene JSON (obstacles)")->required();
+                  "Folder of the partner's recordings, paired by frame-range prefix (default: "
+                  "single-person recordings of any name)");
+  cmd->add_option("--scene", args->scene, "Scene JSON (obstacles; default: none)");
   cmd->add_option("--limits", args->limits,
                   "Joint-limits JSON (default: derived from the --recordings folder)");
   cmd->add_option("-o,--output", args->output, "Output weights JSON")->required();
@@ -43,10 +43,11 @@ void add_learn(CLI::App& app) {
     LearnOptions o = options->build();
     o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
     const HumanModel model = HumanModel::load_default();
-    const Scene scene = Scene::load(args->scene);
+    const Scene scene = args->scene.empty() ? Scene() : Scene::load(args->scene);
+    const Scene* scene_ptr = scene.empty() ? nullptr : &scene;
     const TrainingData training =
         load_training(args->recordings, args->partners, args->limits, model);
-    const LearnResult result = learn(model, training, &scene, o);
+    const LearnResult result = learn(model, training, scene_ptr, o);
     for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
     FeatureWeights weights = result.weights;
     weights.info["command"] = "\"learn\"";
@@ -54,7 +55,7 @@ void add_learn(CLI::App& app) {
       OnlineOptions online;
       online.threads = o.threads;
       store_online_model(
-          fit_online_model(model, training.pairs, &scene, weights, training.limits, online),
+          fit_online_model(model, training.pairs, scene_ptr, weights, training.limits, online),
           &weights);
     }
     save_weights(weights, args->output);

@@ -83,9 +83,10 @@ struct TrainingData {
   JointLimits limits;
 };
 
-/// The pairs of two folders (paired by frame-range prefix, pair_folders) and their limits: read
-/// from `limits_path` if given, else derived from the active recordings (training data only,
-/// never the partner's or test data).
+/// The pairs of two folders (paired by frame-range prefix, pair_folders), or with an empty
+/// `partner_dir` the single-person recordings of `active_dir` (single_recordings), and their
+/// limits: read from `limits_path` if given, else derived from the active recordings (training
+/// data only, never the partner's or test data).
 /// @throws InputError for unreadable folders or files.
 TrainingData load_training(const std::string& active_dir,
                            const std::string& partner_dir,

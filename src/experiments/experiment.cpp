@@ -87,7 +87,11 @@ void prepare_experiment_output(const std::string& out_dir, bool force) {
 
 std::vector<LoadedPair> load_training_pairs(const std::string& dir, const HumanModel& model) {
   const fs::path root(dir);
-  const auto pairs = pair_folders((root / "human_one").string(), (root / "human_two").string());
+  std::error_code ec;
+  const auto pairs =
+      fs::exists(root / "human_two", ec)
+          ? pair_folders((root / "human_one").string(), (root / "human_two").string())
+          : single_recordings((root / "human_one").string());
   RecordingOptions reading;
   reading.model = &model;
   std::vector<LoadedPair> loaded;
@@ -119,10 +123,10 @@ std::vector<TestMotion> load_test_motions(const std::string& dir,
   std::vector<TestMotion> motions;
   std::vector<std::string> missing;
   for (const auto& a : actives) {
-    const std::string prefix = frame_prefix(a);
     TestMotion m;
     m.name = a.stem().string();
-    const auto it = partners.find(prefix);
+    // Without a partner folder, any name: single-person recordings.
+    const auto it = partners.empty() ? partners.end() : partners.find(frame_prefix(a));
     if (it != partners.end()) {
       RecordingPair pair{m.name, a.string(), it->second.string()};
       LoadedPair loaded = load_pair(pair, reading);

@@ -401,7 +401,25 @@ std::vector<RecordingPair> pair_folders(const std::string& active_dir,
   return pairs;
 }
 
+std::vector<RecordingPair> single_recordings(const std::string& dir) {
+  std::error_code ec;
+  check_input(std::filesystem::is_directory(dir, ec), dir,
+              ": not a folder (expected a folder of .csv recordings)");
+  std::vector<RecordingPair> files;
+  std::filesystem::directory_iterator entries(dir, ec);
+  check_input(!ec, dir, ": cannot list the folder (", ec.message(), ")");
+  for (const auto& entry : entries) {
+    if (!entry.is_regular_file(ec) || entry.path().extension() != ".csv") continue;
+    files.push_back({entry.path().stem().string(), entry.path().string(), ""});
+  }
+  check_input(!files.empty(), dir, ": no .csv recording in the folder");
+  std::sort(files.begin(), files.end(),
+            [](const RecordingPair& a, const RecordingPair& b) { return a.name < b.name; });
+  return files;
+}
+
 LoadedPair load_pair(const RecordingPair& pair, const RecordingOptions& options) {
+  if (pair.partner_path.empty()) return {pair.name, read_recording(pair.active_path, options), {}};
   LoadedPair out{pair.name, read_recording(pair.active_path, options),
                  read_recording(pair.partner_path, options)};
   check_input(out.active.num_frames() == out.partner.num_frames(), pair.active_path, " has ",

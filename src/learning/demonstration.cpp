@@ -167,7 +167,10 @@ std::vector<Demonstration> make_demonstrations(const LoadedPair& pair,
                                                const Scene* scene,
                                                const DemonstrationOptions& options,
                                                int group) {
-  const Motion active = to_motion(pair.active), partner = to_motion(pair.partner);
+  const Motion active = to_motion(pair.active);
+  if (!pair.has_partner())
+    return make_demonstrations(active, nullptr, model, scene, options, group);
+  const Motion partner = to_motion(pair.partner);
   return make_demonstrations(active, &partner, model, scene, options, group);
 }
 

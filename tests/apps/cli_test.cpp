@@ -512,6 +512,32 @@ TEST(Cli, LearnJsonNamesTheWrittenWeights) {
   EXPECT_EQ(doc.at("weights"), written.at("weights"));
 }
 
+// Single-person recordings of any name (the 12-column UOLA reaches): no --partners, no --scene.
+TEST(Cli, LearnsFromSinglePersonRecordingsWithoutPartnerOrScene) {
+  REACHCAST_REQUIRE_DATA();
+  const fs::path out =
+      fs::temp_directory_path() / ("reachcast_lsingle_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out / "reaches");
+  const auto files = testing::csv_files(testing::shared_data() / "uola");
+  ASSERT_GE(files.size(), 4u);
+  for (size_t i = 0; i < 4; ++i)
+    fs::create_symlink(files[i], out / "reaches" / files[i].filename());
+  const CliRun r = run("learn --json --recordings " + quote(out / "reaches") +
+                       " --set sampler.samples=5 --set regularizer=0.01 --threads 2 -o " +
+                       quote(out / "w.json"));
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc.at("demonstrations").get<int>(), 4);
+  EXPECT_EQ(doc.at("used_demonstrations").get<int>(), 4);
+  EXPECT_TRUE(fs::exists(out / "w.json"));
+  fs::create_directories(out / "empty");
+  expect_one_line_error(
+      run("learn --recordings " + quote(out / "empty") + " -o " + quote(out / "w2.json")),
+      "no .csv recording");
+  fs::remove_all(out);
+}
+
 TEST(Cli, OptionsListsEveryKeyAndTheProfile) {
   const CliRun text = run("options experiment");
   EXPECT_EQ(text.code, 0) << text.err;

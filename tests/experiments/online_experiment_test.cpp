@@ -145,5 +145,40 @@ TEST(OnlineExperiment, NearestNeighbourFindsAReachItWasTrainedOn) {
   fs::remove_all(root);
 }
 
+// Single-person recordings of any name (UOLA, 12 columns, no human_two/ and no scene) as both the
+// training and the test folder.
+TEST(OnlineExperiment, RunsOnSinglePersonRecordings) {
+  REACHCAST_REQUIRE_DATA();
+  const fs::path root =
+      fs::temp_directory_path() / ("reachcast_online_single_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const auto files = testing::csv_files(testing::shared_data() / "uola");
+  ASSERT_GE(files.size(), 10u);
+  for (size_t i = 0; i < 10; ++i) {
+    const fs::path dir = root / (i < 8 ? "train" : "test") / "human_one";
+    fs::create_directories(dir);
+    fs::create_symlink(files[i], dir / files[i].filename());
+  }
+  const FeatureSet set;
+  save_weights(FeatureWeights::from_vector(set, Vector::Ones(set.size())),
+               (root / "w.json").string());
+  OnlineExperimentOptions o;
+  o.threads = 2;
+  o.weights = (root / "w.json").string();
+  o.fractions = {0.3, 0.6};
+  o.methods = {"min-jerk", "nearest-neighbour", "gmm-gmr"};
+  o.online.first_iterations = 1;
+  o.online.iterations = 1;
+  o.online.num_waypoints = 10;
+  const OnlineExperimentResult r =
+      run_online_experiment((root / "train").string(), (root / "test").string(), "",
+                            HumanModel::load_default(), o, (root / "out").string());
+  EXPECT_EQ(r.rows.size(), size_t(2 * 2 * 2 * 2));  // gmm-gmr needs a scene: skipped
+  for (const auto& row : r.rows) {
+    EXPECT_TRUE(std::isfinite(row.dtw_task_remainder)) << row.method << " " << row.motion;
+  }
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace reachcast

@@ -245,7 +245,8 @@ std::vector<TestMotion> load_test_motions(const std::string& dir,
                                           const HumanModel& model,
                                           std::vector<std::string>* warnings);
 
-/// Training pairs of a folder with human_one/ and human_two/ (pair_folders, load_pair).
+/// Training pairs of a folder with human_one/ and human_two/ (pair_folders, load_pair); without
+/// human_two/, the recordings of human_one/ (any names) without a partner.
 std::vector<LoadedPair> load_training_pairs(const std::string& dir, const HumanModel& model);
 
 /// Generalisation among participants: train on train_dir, test on every motion of test_dir.

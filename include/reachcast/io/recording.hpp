@@ -161,7 +161,7 @@ void write_configuration_csv(const std::string& path, const Trajectory& trajecto
 /// An active recording and the partner's recording of the same time window.
 struct RecordingPair {
   std::string name;  ///< active file name without .csv, e.g. "[0235-0413]_human1_"
-  std::string active_path, partner_path;
+  std::string active_path, partner_path;  ///< partner_path empty: a single-person recording
 };
 
 /// Matches the .csv files of two folders by their frame-range prefix
@@ -173,13 +173,19 @@ std::vector<RecordingPair> pair_folders(const std::string& active_dir,
                                         const std::string& partner_dir);
 
 /// Both recordings of a pair.
+/// The .csv files of a folder of single-person recordings (any names), sorted by name, as pairs
+/// without a partner. @throws InputError naming the folder if it is missing or has no .csv file.
+std::vector<RecordingPair> single_recordings(const std::string& dir);
+
 struct LoadedPair {
   std::string name;
-  Recording active, partner;
+  Recording active, partner;  ///< partner without frames: no partner
+
+  bool has_partner() const { return partner.num_frames() > 0; }
 };
 
-/// Reads both files of a pair (read_recording: either format). @throws
-/// InputError naming both files if their frame counts differ.
+/// Reads both files of a pair (read_recording: either format), or only the active one when
+/// pair.partner_path is empty. @throws InputError naming both files if their frame counts differ.
 LoadedPair load_pair(const RecordingPair& pair, const RecordingOptions& options = {});
 
 /// Limits covering every frame of `recordings`: per DoF [min − m, max + m] with
