@@ -30,7 +30,7 @@ std::vector<TrainingMotion> training_motions(const std::vector<LoadedPair>& pair
   std::vector<TrainingMotion> motions;
   motions.reserve(pairs.size());
   for (const LoadedPair& pair : pairs) {
-    motions.push_back({pair.name, pair.active, pair.partner, true});
+    motions.push_back({pair.name, pair.active, pair.partner, pair.has_partner()});
   }
   return motions;
 }

@@ -208,5 +208,22 @@ TEST_F(NearestNeighbourTest, RejectsEmptySetsAndExcludingEverything) {
   EXPECT_THROW(NearestNeighbourPredictor(*model_, {m}, options), OptionError);
 }
 
+// A training pair without a partner (single-person recordings) is a motion without a partner, and
+// an identical request still comes back unchanged.
+TEST_F(NearestNeighbourTest, SinglePersonTrainingMotionsHaveNoPartner) {
+  REACHCAST_REQUIRE_DATA();
+  const TrainingMotion& m = motions_->at(0);
+  const std::vector<TrainingMotion> single = training_motions({LoadedPair{m.name, m.active, {}}});
+  ASSERT_EQ(single.size(), 1u);
+  EXPECT_FALSE(single[0].has_partner);
+  const NearestNeighbourPredictor predictor(*model_, single);
+  PredictionRequest request = request_for(m);
+  request.partner.reset();
+  const Prediction p = predictor.predict(request);
+  ASSERT_TRUE(p.usable()) << p.message;
+  EXPECT_LT((p.trajectory.positions.col(0) - m.active.positions.col(0)).cwiseAbs().maxCoeff(),
+            1e-9);
+}
+
 }  // namespace
 }  // namespace reachcast
