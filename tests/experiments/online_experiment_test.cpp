@@ -35,6 +35,20 @@ fs::path pair_folder(const fs::path& root, const std::string& name, size_t first
   return dir;
 }
 
+/// Options of a quick run with `weights` (saved as root/w.json): 2 threads, 1-iteration plans of 10
+/// waypoints (the online model's β fit replays the training reaches with them).
+OnlineExperimentOptions quick_options(const fs::path& root, const Vector& weights) {
+  const FeatureSet set;
+  save_weights(FeatureWeights::from_vector(set, weights), (root / "w.json").string());
+  OnlineExperimentOptions o;
+  o.threads = 2;
+  o.weights = (root / "w.json").string();
+  o.online.first_iterations = 1;
+  o.online.iterations = 1;
+  o.online.num_waypoints = 10;
+  return o;
+}
+
 TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
   REACHCAST_REQUIRE_DATA();
   const fs::path root =
@@ -45,13 +59,9 @@ TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
   const FeatureSet set;
   Vector w = Vector::Zero(set.size());
   w[set.index("smoothness/task_length")] = 1.0;
-  save_weights(FeatureWeights::from_vector(set, w), (root / "w.json").string());
-
   const HumanModel model = HumanModel::load_default();
-  OnlineExperimentOptions o;
+  OnlineExperimentOptions o = quick_options(root, w);
   o.runs = 2;
-  o.threads = 2;
-  o.weights = (root / "w.json").string();
   o.fractions = {0.3, 0.7};
   o.methods = {"ioc", "min-jerk", "gmm-gmr", "nearest-neighbour"};
   o.online.num_waypoints = 20;
@@ -114,17 +124,9 @@ TEST(OnlineExperiment, NearestNeighbourFindsAReachItWasTrainedOn) {
   fs::remove_all(root);
   const fs::path train = pair_folder(root, "train", 0, 12);
   const fs::path test = pair_folder(root, "test", 5, 2);
-  const FeatureSet set;
-  save_weights(FeatureWeights::from_vector(set, Vector::Ones(set.size())),
-               (root / "w.json").string());
-  OnlineExperimentOptions o;
-  o.threads = 2;
-  o.weights = (root / "w.json").string();
+  OnlineExperimentOptions o = quick_options(root, Vector::Ones(FeatureSet().size()));
   o.fractions = {0.2, 0.5, 0.8};
   o.methods = {"nearest-neighbour", "min-jerk"};
-  o.online.first_iterations = 1;  // the online model's β fit replays the training reaches
-  o.online.iterations = 1;
-  o.online.num_waypoints = 10;
   const OnlineExperimentResult r = run_online_experiment(
       train.string(), test.string(), "", HumanModel::load_default(), o, (root / "out").string());
   int nn = 0;
@@ -159,17 +161,9 @@ TEST(OnlineExperiment, RunsOnSinglePersonRecordings) {
     fs::create_directories(dir);
     fs::create_symlink(files[i], dir / files[i].filename());
   }
-  const FeatureSet set;
-  save_weights(FeatureWeights::from_vector(set, Vector::Ones(set.size())),
-               (root / "w.json").string());
-  OnlineExperimentOptions o;
-  o.threads = 2;
-  o.weights = (root / "w.json").string();
+  OnlineExperimentOptions o = quick_options(root, Vector::Ones(FeatureSet().size()));
   o.fractions = {0.3, 0.6};
   o.methods = {"min-jerk", "nearest-neighbour", "gmm-gmr"};
-  o.online.first_iterations = 1;
-  o.online.iterations = 1;
-  o.online.num_waypoints = 10;
   const OnlineExperimentResult r =
       run_online_experiment((root / "train").string(), (root / "test").string(), "",
                             HumanModel::load_default(), o, (root / "out").string());
