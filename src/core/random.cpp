@@ -15,6 +15,22 @@ std::uint64_t splitmix64(std::uint64_t& x) {
 
 std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
+// One step of xoshiro256** on the state (s0, s1, s2, s3).
+inline std::uint64_t xoshiro_next(std::uint64_t& s0,
+                                  std::uint64_t& s1,
+                                  std::uint64_t& s2,
+                                  std::uint64_t& s3) {
+  const std::uint64_t result = rotl(s1 * 5, 7) * 9;
+  const std::uint64_t t = s1 << 17;
+  s2 ^= s0;
+  s3 ^= s1;
+  s1 ^= s2;
+  s0 ^= s3;
+  s2 ^= t;
+  s3 = rotl(s3, 45);
+  return result;
+}
+
 // Ziggurat of the standard normal density f(x) = exp(−x²/2) with 128 layers of equal area
 // V (Marsaglia & Tsang 2000, in the form of Doornik 2005, "An improved ziggurat method to
 // generate normal random samples"): kZigX[i] is the right edge of layer i (kZigX[0] = V / f(R)
@@ -104,6 +120,10 @@ constexpr double kZigRatio[128] = {
     0x1.c96d1a883d306p-1, 0x1.b3911e9b8053ep-1, 0x1.803c6d4f93b49p-1, 0x0.0p+0,
 };
 
+// One draw's layer (the low 7 bits) and u in [−1, 1) (the high 53 bits).
+int layer_of(std::uint64_t bits) { return int(bits & 0x7f); }
+double signed_unit(std::uint64_t bits) { return double(bits >> 11) * 0x1.0p-52 - 1.0; }
+
 }  // namespace
 
 // The tail x > R (Marsaglia 1964): x = R − ln(u₁)/R, accepted if −2 ln(u₂) ≥ (ln(u₁)/R)².
@@ -128,27 +148,22 @@ RandomStream::RandomStream(std::uint64_t seed, std::uint64_t a, std::uint64_t b,
   for (auto& s : s_) s = splitmix64(x);
 }
 
-std::uint64_t RandomStream::next_u64() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
+std::uint64_t RandomStream::next_u64() { return xoshiro_next(s_[0], s_[1], s_[2], s_[3]); }
 
 double RandomStream::uniform() { return double(next_u64() >> 11) * 0x1.0p-53; }
 
 double RandomStream::normal() {
+  const std::uint64_t bits = next_u64();
+  const int i = layer_of(bits);
+  const double u = signed_unit(bits);
+  if (std::abs(u) < kZigRatio[i]) return u * kZigX[i];  // inside the layer's core rectangle
+  return normal_outside_core(i, u);
+}
+
+// A draw whose number u fell outside layer i's core rectangle: the tail, or the wedge test and,
+// when it fails, new draws until one is accepted.
+double RandomStream::normal_outside_core(int i, double u) {
   while (true) {
-    // One draw: the layer from the low 7 bits, u in [−1, 1) from the high 53 bits.
-    const std::uint64_t bits = next_u64();
-    const int i = int(bits & 0x7f);
-    const double u = double(bits >> 11) * 0x1.0p-52 - 1.0;
-    if (std::abs(u) < kZigRatio[i]) return u * kZigX[i];  // inside the layer's core rectangle
     if (i == 0) return normal_tail(u < 0.0);
     // Wedge: a height uniform between the layer's bottom f(x_i) and top f(x_{i+1}) (both
     // relative to f(x)) accepts x if it lies under the density.
@@ -156,7 +171,30 @@ double RandomStream::normal() {
     const double f0 = std::exp(-0.5 * (kZigX[i] * kZigX[i] - x * x));
     const double f1 = std::exp(-0.5 * (kZigX[i + 1] * kZigX[i + 1] - x * x));
     if (f1 + uniform() * (f0 - f1) < 1.0) return x;
+    const std::uint64_t bits = next_u64();
+    i = layer_of(bits);
+    u = signed_unit(bits);
+    if (std::abs(u) < kZigRatio[i]) return u * kZigX[i];
   }
+}
+
+void RandomStream::normals(double* out, std::ptrdiff_t count) {
+  // The common path on a local copy of the state, which stays in registers; the rare rest of a
+  // draw goes through the members.
+  std::uint64_t s0 = s_[0], s1 = s_[1], s2 = s_[2], s3 = s_[3];
+  for (std::ptrdiff_t k = 0; k < count; ++k) {
+    const std::uint64_t bits = xoshiro_next(s0, s1, s2, s3);
+    const int i = layer_of(bits);
+    const double u = signed_unit(bits);
+    if (std::abs(u) < kZigRatio[i]) {
+      out[k] = u * kZigX[i];
+      continue;
+    }
+    s_[0] = s0, s_[1] = s1, s_[2] = s2, s_[3] = s3;
+    out[k] = normal_outside_core(i, u);
+    s0 = s_[0], s1 = s_[1], s2 = s_[2], s3 = s_[3];
+  }
+  s_[0] = s0, s_[1] = s1, s_[2] = s2, s_[3] = s3;
 }
 
 }  // namespace reachcast

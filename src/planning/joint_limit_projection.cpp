@@ -1,7 +1,9 @@
 #include "reachcast/planning/joint_limit_projection.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "reachcast/core/error.hpp"
 
@@ -15,6 +17,33 @@ void gradient(const BandMatrix& a, const double* x, const double* t, double* dif
   const int n = a.size();
   for (int i = 0; i < n; ++i) diff[i] = x[i] - t[i];
   a.multiply(diff, g);
+}
+
+// Marks in `outside` the bounded DoFs with a value outside [lower + margin, upper − margin] (or
+// NaN) at waypoints 1 … n. Scans column by column, all DoFs at once: the rows of a column are
+// contiguous, so the comparisons vectorise.
+void mark_outside(const Eigen::Ref<const Matrix>& positions,
+                  int n,
+                  const JointLimits& limits,
+                  double margin,
+                  std::array<unsigned char, kNumDof>* outside) {
+  double lo[kNumDof], hi[kNumDof];
+  for (int d = 0; d < kNumDof; ++d) {
+    const bool bounded = limits.bounded[std::size_t(d)];
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    lo[d] = bounded ? limits.lower[d] + margin : -kInf;
+    hi[d] = bounded ? limits.upper[d] - margin : kInf;
+  }
+  double count[kNumDof] = {};  // values outside, per DoF (doubles like the data: vectorises)
+  for (int i = 1; i <= n; ++i) {
+    const double* column = positions.col(i).data();
+    for (int d = 0; d < kNumDof; ++d) {
+      count[d] += column[d] >= lo[d] && column[d] <= hi[d] ? 0.0 : 1.0;
+    }
+  }
+  for (int d = 0; d < kNumDof; ++d) {
+    (*outside)[std::size_t(d)] = limits.bounded[std::size_t(d)] && count[d] > 0.0;
+  }
 }
 
 }  // namespace
@@ -304,16 +333,9 @@ JointLimitProjection::JointLimitProjection(BandMatrix metric, JointLimitProjecti
 
 bool JointLimitProjection::within_limits(const Eigen::Ref<const Matrix>& positions,
                                          const JointLimits& limits) const {
-  const int n = metric_.size();
-  for (int d = 0; d < kNumDof; ++d) {
-    if (!limits.bounded(d)) continue;
-    const double lo = limits.lower[d], hi = limits.upper[d];
-    for (int i = 1; i <= n; ++i) {
-      const double v = positions(d, i);
-      if (!(v >= lo && v <= hi)) return false;
-    }
-  }
-  return true;
+  std::array<unsigned char, kNumDof> outside;
+  mark_outside(positions, metric_.size(), limits, 0.0, &outside);
+  return std::none_of(outside.begin(), outside.end(), [](unsigned char o) { return o != 0; });
 }
 
 JointLimitResult JointLimitProjection::project(Eigen::Ref<Matrix> positions,
@@ -326,15 +348,11 @@ JointLimitResult JointLimitProjection::project(Eigen::Ref<Matrix> positions,
   if (ws->target.size() != n) *ws = make_workspace();
   JointLimitResult result;
   const double margin = options_.margin;
+  std::array<unsigned char, kNumDof> outside;
+  mark_outside(positions, n, limits, margin, &outside);
   for (int d = 0; d < kNumDof; ++d) {
-    if (!limits.bounded(d)) continue;
+    if (!outside[std::size_t(d)]) continue;
     const double lo = limits.lower[d] + margin, hi = limits.upper[d] - margin;
-    bool inside = true;
-    for (int i = 1; i <= n && inside; ++i) {
-      const double v = positions(d, i);
-      inside = v >= lo && v <= hi;
-    }
-    if (inside) continue;
     if (!(lo <= hi)) {
       result.status = JointLimitStatus::infeasible;
       result.message = "DoF " + std::to_string(d) + ": limits narrower than twice the margin";

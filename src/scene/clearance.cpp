@@ -43,7 +43,7 @@ void ClearanceWorkspace::reserve(const ArmSphereLayout& layout, int colliders) {
   active_distance.reserve(std::size_t(colliders));
 }
 
-double arm_clearance(const HumanModel& model,
+double arm_clearance(const HumanModel& /*model*/,
                      const ArmSphereLayout& layout,
                      const double* joint_centres,
                      const ColliderSet& colliders,
@@ -84,7 +84,6 @@ double arm_clearance(const HumanModel& model,
     if ((arm_centre - col.centre).squaredNorm() < reach * reach) ws.near.push_back(c);
   }
 
-  bool spheres_placed = false;  // the arm's spheres are placed only for segments near a collider
   for (int s = 0; s < 3 && !ws.near.empty(); ++s) {
     const int begin = first[s], end = first[s + 1];
     if (begin >= end) continue;
@@ -126,10 +125,7 @@ double arm_clearance(const HumanModel& model,
       ws.active_distance[b] = d;
       ws.active[b] = c;
     }
-    if (!spheres_placed) {
-      arm_spheres(model, layout, joint_centres, ws.spheres.data());
-      spheres_placed = true;
-    }
+    arm_segment_spheres(layout, joint_centres, s, ws.spheres.data());
     ws.listed_segments |= 1 << s;
     const std::size_t num_active = ws.active.size();
     for (int j = begin; j < end; ++j) {

@@ -281,18 +281,22 @@ void arm_spheres(const HumanModel& model,
   arm_spheres(model, layout, fk.points[0].data(), spheres);
 }
 
-void arm_spheres(const HumanModel& model,
+void arm_spheres(const HumanModel&,
                  const ArmSphereLayout& layout,
                  const double* joint_centres,
                  Sphere* spheres) {
-  const BodyDimensions& b = model.body();
+  for (int s = 0; s < 3; ++s) arm_segment_spheres(layout, joint_centres, s, spheres);
+}
+
+void arm_segment_spheres(const ArmSphereLayout& layout,
+                         const double* joint_centres,
+                         int segment,
+                         Sphere* spheres) {
   const auto point = [&](Point p) { return Eigen::Map<const Vector3>(joint_centres + 3 * int(p)); };
-  fill_segment(point(Point::shoulder), point(Point::elbow), b.upper_arm_radius, layout.upper_arm,
-               spheres);
-  fill_segment(point(Point::elbow), point(Point::wrist), b.forearm_radius, layout.forearm,
-               spheres + layout.upper_arm);
-  fill_segment(point(Point::wrist), point(Point::palm), b.hand_radius, layout.hand,
-               spheres + layout.first_hand());
+  constexpr Point kEnds[4] = {Point::shoulder, Point::elbow, Point::wrist, Point::palm};
+  const int first[4] = {0, layout.upper_arm, layout.first_hand(), layout.total()};
+  fill_segment(point(kEnds[segment]), point(kEnds[segment + 1]), layout.radius[segment],
+               first[segment + 1] - first[segment], spheres + first[segment]);
 }
 
 }  // namespace reachcast

@@ -93,6 +93,23 @@ TEST(RandomStream, NormalIsReproducible) {
   EXPECT_EQ(sum, 0x1.845efc4fb165p+3);
 }
 
+// The batch draw is the same stream: 100,000 numbers cover the wedges and the tail (about 1.2 %
+// and 0.06 % of draws), and the streams stay in step afterwards.
+TEST(RandomStream, NormalsEqualRepeatedNormalCalls) {
+  RandomStream one(7, 1, 2, 3), batch(7, 1, 2, 3);
+  std::vector<double> drawn(100000);
+  batch.normals(drawn.data(), std::ptrdiff_t(drawn.size()));
+  int tail = 0;
+  for (const double x : drawn) {
+    ASSERT_EQ(x, one.normal());
+    tail += std::abs(x) > 3.442619855899;  // beyond the ziggurat's R: drawn by the tail path
+  }
+  EXPECT_GT(tail, 0);
+  EXPECT_EQ(one.next_u64(), batch.next_u64());
+  batch.normals(drawn.data(), 0);
+  EXPECT_EQ(one.normal(), batch.normal());
+}
+
 TEST(ParallelFor, VisitsEveryItemOnceAndRethrows) {
   std::vector<int> visits(1000, 0);
   parallel_for(1000, 2, [&](int i, int worker) {

@@ -2,6 +2,7 @@
 /// Seeded random streams. Every stochastic call draws from its own stream derived from
 /// (seed, indices), so results do not depend on the order in which threads run.
 
+#include <cstddef>
 #include <cstdint>
 
 namespace reachcast {
@@ -21,10 +22,14 @@ class RandomStream {
   double uniform();
   /// Standard normal (ziggurat: about one 64-bit draw per number).
   double normal();
+  /// `count` standard normals into out[0 … count − 1]: the numbers `count` calls of normal()
+  /// would give, without a call per number.
+  void normals(double* out, std::ptrdiff_t count);
 
  private:
   double open_uniform();  // in (0, 1)
   double normal_tail(bool negative);
+  double normal_outside_core(int layer, double u);
 
   std::uint64_t s_[4];
 };

@@ -87,6 +87,12 @@ void arm_spheres(const HumanModel& model,
                  const ArmSphereLayout& layout,
                  const double* joint_centres,
                  Sphere* spheres);
+/// Only segment `segment`'s spheres (0 upper arm, 1 forearm, 2 hand), at their place in
+/// `spheres` (size layout.total()); the same values arm_spheres gives them.
+void arm_segment_spheres(const ArmSphereLayout& layout,
+                         const double* joint_centres,
+                         int segment,
+                         Sphere* spheres);
 
 /// Contact rule: people end their reaches touching the target, so the hand's spheres are not
 /// checked against the obstacle that holds the goal point during the last `window` seconds.
