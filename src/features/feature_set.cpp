@@ -136,13 +136,17 @@ void FeatureSet::evaluate(const Trajectory& trajectory,
   evaluate_impl(trajectory, context, nullptr, workspace, nullptr, phi);
 }
 
-bool FeatureSet::evaluate_unless(const Trajectory& trajectory,
+bool FeatureSet::evaluate_within(const Trajectory& trajectory,
                                  const FeatureContext& context,
                                  FeatureWorkspace* workspace,
                                  Eigen::Ref<Vector> phi,
-                                 const RejectTest& reject) const {
+                                 std::span<const double> allowed_depth) const {
+  check_argument(Index(allowed_depth.size()) == trajectory.num_waypoints(),
+                 "FeatureSet::evaluate_within: allowed_depth has ", allowed_depth.size(),
+                 " entries, expected one per waypoint (", trajectory.num_waypoints(), ")");
   bool rejected = false;
-  evaluate_impl(trajectory, context, nullptr, workspace, nullptr, phi, &reject, &rejected);
+  evaluate_impl(trajectory, context, nullptr, workspace, nullptr, phi, allowed_depth.data(),
+                &rejected);
   return !rejected;
 }
 
@@ -166,7 +170,7 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
                                  FeatureWorkspace* workspace,
                                  double* per_waypoint,
                                  Eigen::Ref<Vector> phi,
-                                 const RejectTest* reject,
+                                 const double* allowed_depth,
                                  bool* rejected) const {
   check_argument(context.model != nullptr, "FeatureSet::evaluate: FeatureContext.model is null");
   check_argument(workspace != nullptr, "FeatureSet::evaluate: workspace is null");
@@ -229,23 +233,24 @@ double FeatureSet::evaluate_impl(const Trajectory& trajectory,
     term.evaluate(context, ws.kinematics, weights ? weights + offset : nullptr,
                   ws.terms[std::size_t(t)].get(), out);
   };
-  if (reject) {
-    // The collision-checking terms first, then the test: a rejected trajectory skips the rest.
-    // Terms write disjoint entries of Φ, so the order changes no value.
+  if (allowed_depth) {
+    // The penetration checks first: a rejected trajectory skips the terms.
     for (int t = 0; t < num_terms; ++t) {
-      if (ws.active[std::size_t(t)] && terms_[std::size_t(t)]->checks_collisions()) {
-        evaluate_term(t);
+      const FeatureTerm& term = *terms_[std::size_t(t)];
+      if (!ws.active[std::size_t(t)] || !term.checks_collisions()) continue;
+      out.phi = phi.data() + offsets_[std::size_t(t)];
+      if (term.exceeds_penetration(context, ws.kinematics, ws.terms[std::size_t(t)].get(),
+                                   allowed_depth, out)) {
+        *rejected = true;
+        return 0.0;
       }
     }
-    if ((*reject)(ws)) {
-      *rejected = true;
-      return 0.0;
-    }
+    phi.setZero();
+    ws.in_collision = false;
+    std::fill(ws.penetration.begin(), ws.penetration.end(), 0.0);
   }
   for (int t = 0; t < num_terms; ++t) {
-    if (!ws.active[std::size_t(t)]) continue;
-    if (reject && terms_[std::size_t(t)]->checks_collisions()) continue;  // done above
-    evaluate_term(t);
+    if (ws.active[std::size_t(t)]) evaluate_term(t);
   }
   if (!per_waypoint) return 0.0;
 

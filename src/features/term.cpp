@@ -59,6 +59,18 @@ bool FeatureTerm::active(const FeatureContext&) const { return true; }
 
 bool FeatureTerm::checks_collisions() const { return false; }
 
+bool FeatureTerm::exceeds_penetration(const FeatureContext& context,
+                                      const TrajectoryKinematics& kinematics,
+                                      TermWorkspace* workspace,
+                                      const double* allowed_depth,
+                                      const TermOutput& out) const {
+  evaluate(context, kinematics, nullptr, workspace, out);
+  for (Index i = 0; i < kinematics.num_waypoints; ++i) {
+    if (out.penetration[i] > allowed_depth[i]) return true;
+  }
+  return false;
+}
+
 double FeatureTerm::fixed_scale(int, const Configuration&) const { return 1.0; }
 
 std::unique_ptr<TermWorkspace> FeatureTerm::make_workspace(Index) const { return nullptr; }

@@ -229,7 +229,7 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
   std::vector<FeatureContext> contexts;
   contexts.reserve(size_t(num_demos));
   // Per-waypoint penetration of each demonstration that collides itself (empty if it does not).
-  std::vector<Vector> demo_depth(demonstrations.size());
+  std::vector<std::vector<double>> allowed_depth(demonstrations.size());
   for (const Demonstration& demo : demonstrations) {
     contexts.push_back(feature_context(demo, model, scene));
   }
@@ -259,33 +259,22 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
       features.evaluate(demo.trajectory, contexts[size_t(d)], &w.features, demo_phi.col(d));
       DemonstrationSampling& report = result.demonstrations[size_t(d)];
       report.demonstration_in_collision = w.features.in_collision;
+      // A sample collides if it penetrates anything; of a demonstration that collides itself,
+      // only if it penetrates deeper than the demonstration at the same waypoint (+ tolerance).
+      std::vector<double>& allowed = allowed_depth[size_t(d)];
+      allowed.assign(size_t(n), 0.0);
       if (!w.features.in_collision || options.strict_collision) return;
       const std::vector<double>& penetration = w.features.penetration;
-      Vector& depth = demo_depth[size_t(d)];
-      depth = Eigen::Map<const Vector>(penetration.data(), Index(penetration.size()));
-      report.demonstration_penetration = depth.maxCoeff();
+      for (Index i = 0; i < n; ++i) {
+        allowed[size_t(i)] = penetration[size_t(i)] + options.penetration_tolerance;
+      }
+      report.demonstration_penetration = *std::max_element(penetration.begin(), penetration.end());
     });
 
     parallel_for(count, threads, [&](int item, int worker) {
       Worker& w = workers[size_t(worker)];
-      // A colliding sample of a demonstration that collides itself is kept if it penetrates
-      // nowhere deeper than the demonstration at the same waypoint (+ tolerance); both depths
-      // come from the feature evaluation's per-waypoint penetration.
-      const auto penetrates_like_demo = [&](int d) {
-        const Vector& depth = demo_depth[size_t(d)];
-        if (depth.size() == 0) return false;
-        for (Index i = 0; i < n; ++i) {
-          if (w.features.penetration[size_t(i)] > depth[i] + options.penetration_tolerance) {
-            return false;
-          }
-        }
-        return true;
-      };
       const int d = begin + item / samples;
       const int s = item % samples;
-      const FeatureSet::RejectTest collides = [&](const FeatureWorkspace& f) {
-        return f.in_collision && !penetrates_like_demo(d);
-      };
       const Demonstration& demo = demonstrations[size_t(d)];
       const Matrix& xi = demo.trajectory.positions;
       Slot& slot = slots[size_t(item)];
@@ -315,8 +304,8 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
           }
           palm_after = gr.goal_error;
         }
-        if (!features.evaluate_unless(w.trajectory, contexts[size_t(d)], &w.features, phi.col(item),
-                                      collides)) {
+        if (!features.evaluate_within(w.trajectory, contexts[size_t(d)], &w.features, phi.col(item),
+                                      allowed_depth[size_t(d)])) {
           ++slot.counts.rejected_collision;
           continue;
         }

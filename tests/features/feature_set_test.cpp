@@ -171,7 +171,9 @@ TEST(FeatureSet, DisabledGroupsKeepTheOtherValues) {
 
 // The gated evaluation: a rejected trajectory keeps only the collision terms' values (and the
 // collision result the test saw); an accepted one equals evaluate() exactly.
-TEST(FeatureSet, EvaluateUnlessSkipsTheOtherTermsOnlyWhenRejected) {
+// evaluate_within rejects exactly when some waypoint penetrates deeper than allowed (by the full
+// evaluation's depths), and otherwise equals evaluate(), phi and collision outputs alike.
+TEST(FeatureSet, EvaluateWithinRejectsOnlyDeeperPenetration) {
   const FeatureSet set;
   KinematicsData fk;
   forward_kinematics(model(), model().resting_posture(), &fk);
@@ -188,33 +190,66 @@ TEST(FeatureSet, EvaluateUnlessSkipsTheOtherTermsOnlyWhenRejected) {
   Vector full(set.size()), gated(set.size());
   set.evaluate(t, c, &ws, full);
   ASSERT_TRUE(ws.in_collision);
-  const std::vector<double> penetration = ws.penetration;
-  const int obstacle = set.find_group("obstacle");
-  const int first = set.offset(obstacle), count = set.terms()[std::size_t(obstacle)]->size();
+  const std::vector<double> depth = ws.penetration;
+  int deepest = 0;
+  for (int i = 1; i < n; ++i) deepest = depth[size_t(i)] > depth[size_t(deepest)] ? i : deepest;
+  ASSERT_GT(depth[size_t(deepest)], 0.0);
 
-  int calls = 0;
-  bool saw_collision = false;
-  EXPECT_TRUE(set.evaluate_unless(t, c, &ws, gated, [&](const FeatureWorkspace& f) {
-    ++calls;
-    saw_collision = f.in_collision;
-    return false;
-  }));
-  EXPECT_EQ(calls, 1);
-  EXPECT_TRUE(saw_collision);  // the test runs after the collision term
-  EXPECT_EQ(gated, full);
-  EXPECT_EQ(ws.penetration, penetration);
-
+  // Allowed exactly the depths: accepted, and the same as evaluate().
   gated.setConstant(7.0);
-  EXPECT_FALSE(set.evaluate_unless(t, c, &ws, gated,
-                                   [](const FeatureWorkspace& f) { return f.in_collision; }));
-  EXPECT_EQ(gated.segment(first, count), full.segment(first, count));
-  for (int k = 0; k < set.size(); ++k) {  // skipped terms: zero, not stale
-    if (k < first || k >= first + count) {
-      EXPECT_EQ(gated[k], 0.0) << set.names()[std::size_t(k)];
-    }
-  }
-  EXPECT_EQ(ws.penetration, penetration);
+  ws.penetration.assign(size_t(n), 9.0);
+  EXPECT_TRUE(set.evaluate_within(t, c, &ws, gated, depth));
+  EXPECT_EQ(gated, full);
+  EXPECT_EQ(ws.penetration, depth);
   EXPECT_TRUE(ws.in_collision);
+
+  // Slightly less at any one penetrating waypoint: rejected.
+  for (int i = 0; i < n; ++i) {
+    if (depth[size_t(i)] == 0.0) continue;
+    std::vector<double> allowed = depth;
+    allowed[size_t(i)] = std::nextafter(depth[size_t(i)], 0.0);
+    EXPECT_FALSE(set.evaluate_within(t, c, &ws, gated, allowed)) << "waypoint " << i;
+  }
+  // Nothing allowed: rejected; more than the depths: accepted.
+  EXPECT_FALSE(set.evaluate_within(t, c, &ws, gated, std::vector<double>(size_t(n), 0.0)));
+  EXPECT_TRUE(set.evaluate_within(t, c, &ws, gated, std::vector<double>(size_t(n), 1.0)));
+  EXPECT_EQ(gated, full);
+  EXPECT_THROW(set.evaluate_within(t, c, &ws, gated, std::vector<double>(size_t(n - 1), 1.0)),
+               std::invalid_argument);
+}
+
+// The check lists clearances below 0 instead of ε: on random arms that graze the box, it rejects
+// exactly the trajectories whose full evaluation penetrates deeper than allowed.
+TEST(FeatureSet, PenetrationCheckAgreesWithTheFullEvaluation) {
+  const FeatureSet set;
+  KinematicsData fk;
+  forward_kinematics(model(), model().resting_posture(), &fk);
+  const Scene scene(
+      {box_at(fk.point(Point::palm) + Vector3(0.05, 0.0, 0.0), Vector3(0.1, 0.1, 0.1))});
+  FeatureContext c = base_context();
+  c.scene = &scene;
+  const int n = 30;
+  FeatureWorkspace ws = set.make_workspace(n);
+  Vector phi(set.size());
+  RandomStream rng(3);
+  const std::vector<double> allowed(size_t(n), 0.01);
+  int colliding = 0, rejected = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Trajectory t = constant(model().resting_posture(), n, 0.05);
+    for (const int d : {dof::kShoulderX, dof::kShoulderY2, dof::kElbowZ, dof::kTorsoZ}) {
+      const double a = 0.4 * rng.normal(), b = 0.4 * rng.normal();
+      t.positions.row(d).array() += Eigen::ArrayXd::LinSpaced(n, a, b);
+    }
+    set.evaluate(t, c, &ws, phi);
+    bool deeper = false;
+    for (int i = 0; i < n; ++i) deeper = deeper || ws.penetration[size_t(i)] > allowed[size_t(i)];
+    colliding += ws.in_collision;
+    rejected += deeper;
+    ASSERT_EQ(set.evaluate_within(t, c, &ws, phi, allowed), !deeper) << "trial " << trial;
+  }
+  EXPECT_GT(rejected, 10);  // both outcomes, and collisions shallower than allowed
+  EXPECT_LT(rejected, 190);
+  EXPECT_GT(colliding, rejected);
 }
 
 TEST(FeatureSet, EvaluationDoesNotAllocate) {

@@ -126,17 +126,16 @@ class FeatureSet {
                            Eigen::Ref<Vector> per_waypoint,
                            Eigen::Ref<Vector> phi) const;
 
-  /// Decides from the collision-checking terms' results (in_collision, penetration) whether a
-  /// trajectory is rejected.
-  using RejectTest = std::function<bool(const FeatureWorkspace&)>;
-  /// evaluate(), but the collision-checking terms first: when `reject` then returns true, the
-  /// other terms are skipped (their entries of phi are 0) and false is returned. Otherwise phi
-  /// equals evaluate()'s exactly. For samplers that discard colliding trajectories.
-  bool evaluate_unless(const Trajectory& trajectory,
+  /// evaluate(), unless the arm penetrates deeper than allowed_depth[i] at some waypoint i (N
+  /// entries, ≥ 0; by the depths evaluate() reports in FeatureWorkspace::penetration): then the
+  /// terms are skipped, phi and the collision outputs are unspecified, and false is returned.
+  /// The check runs first (FeatureTerm::exceeds_penetration), so a rejection costs little.
+  /// Otherwise as evaluate(), exactly. For samplers that discard colliding trajectories.
+  bool evaluate_within(const Trajectory& trajectory,
                        const FeatureContext& context,
                        FeatureWorkspace* workspace,
                        Eigen::Ref<Vector> phi,
-                       const RejectTest& reject) const;
+                       std::span<const double> allowed_depth) const;
 
  private:
   void index_terms();
@@ -146,7 +145,7 @@ class FeatureSet {
                        FeatureWorkspace* workspace,
                        double* per_waypoint,
                        Eigen::Ref<Vector> phi,
-                       const RejectTest* reject = nullptr,
+                       const double* allowed_depth = nullptr,
                        bool* rejected = nullptr) const;
 
   FeatureSetOptions options_;

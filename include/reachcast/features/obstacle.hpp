@@ -40,6 +40,13 @@ class ObstacleTerm : public FeatureTerm {
                 const double* weights,
                 TermWorkspace* workspace,
                 const TermOutput& out) const override;
+  /// Clearances listed below 0 instead of ε, from the last waypoint back, stopping at the first
+  /// too deep.
+  bool exceeds_penetration(const FeatureContext& context,
+                           const TrajectoryKinematics& kinematics,
+                           TermWorkspace* workspace,
+                           const double* allowed_depth,
+                           const TermOutput& out) const override;
 
  private:
   double clearance_;

@@ -156,6 +156,16 @@ class FeatureTerm {
                         const double* weights,
                         TermWorkspace* workspace,
                         const TermOutput& out) const = 0;
+  /// Whether the arm penetrates deeper than allowed_depth[i] (N entries, ≥ 0) at some waypoint
+  /// i, by the depths evaluate() reports in TermOutput::penetration; may stop at the first such
+  /// waypoint. For a test that rejects a trajectory before the terms are evaluated. The default
+  /// evaluates the term (out.phi holds size() entries, out.penetration N zeros) and compares.
+  /// @pre checks_collisions(), active(context).
+  virtual bool exceeds_penetration(const FeatureContext& context,
+                                   const TrajectoryKinematics& kinematics,
+                                   TermWorkspace* workspace,
+                                   const double* allowed_depth,
+                                   const TermOutput& out) const;
 
  private:
   std::string group_;
