@@ -249,13 +249,25 @@ void TrajectoryMetric::sample(RandomStream& rng,
                  "TrajectoryMetric::sample(): noise is ", noise.rows(), " x ", noise.cols(),
                  " and sigma has ", sigma.size(), " entries; expected rows x ", num_waypoints_,
                  " and one sigma per row");
+  // Rows with σ = 0 are zero without a draw: the k drawn rows are packed into the top k rows,
+  // drawn and solved there (the solve is row by row), then moved down to their rows.
   const Index rows = noise.rows();
-  noise.col(0).setZero();
-  for (int m = 0; m < num_free_; ++m) {
-    for (Index r = 0; r < rows; ++r) noise(r, m + 1) = rng.normal();
+  Index k = 0;
+  for (Index r = 0; r < rows; ++r) k += sigma[r] != 0.0;
+  noise.setZero();
+  auto packed = noise.topRows(k);
+  for (int m = 0; m < num_free_; ++m) rng.normals(packed.col(m + 1).data(), k);
+  solve_upper_transposed(packed);
+  // Packed row j goes to the j-th row with σ ≠ 0, which is row j or below: moving from the
+  // bottom up never overwrites a packed row still to be moved, and each row left is zeroed.
+  for (Index r = rows - 1, j = k - 1; j >= 0; --r) {
+    if (sigma[r] == 0.0) continue;
+    if (j != r) {
+      noise.row(r) = noise.row(j);
+      noise.row(j).setZero();
+    }
+    --j;
   }
-  for (int j = num_free_ + 1; j < num_waypoints_; ++j) noise.col(j).setZero();
-  solve_upper_transposed(noise);
   for (int m = 1; m <= num_free_; ++m) noise.col(m).array() *= sigma.array();
 }
 

@@ -236,6 +236,26 @@ TEST(Metric, SampledNoiseHasCovarianceSigma) {
   EXPECT_LT((scaled.row(1) - 3.0 * unit.row(1)).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+// Rows with σ = 0 take no draws: they are exactly zero, and the other rows are the noise the same
+// stream gives when only those rows are sampled.
+TEST(Metric, RowsWithZeroSigmaAreZeroAndTakeNoDraws) {
+  const TrajectoryMetric m = TrajectoryMetric::stomp(30);
+  const int N = m.num_waypoints();
+  Vector sigma(5);
+  sigma << 0.0, 2.0, 0.0, 0.0, 0.5;
+  Vector drawn_only(2);
+  drawn_only << 2.0, 0.5;
+  RandomStream a(9, 4), b(9, 4);
+  Matrix noise = Matrix::Constant(5, N, 7.0), compact(2, N);
+  m.sample(a, sigma, noise);
+  m.sample(b, drawn_only, compact);
+  for (const int r : {0, 2, 3}) EXPECT_EQ(noise.row(r).cwiseAbs().maxCoeff(), 0.0) << r;
+  EXPECT_EQ(noise.row(1), compact.row(0));
+  EXPECT_EQ(noise.row(4), compact.row(1));
+  EXPECT_GT(noise.row(1).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(a.next_u64(), b.next_u64());  // the same number of draws
+}
+
 TEST(Metric, SmoothingMatrixColumnsPeakAtOneOverN) {
   const TrajectoryMetric m = TrajectoryMetric::stomp(100);
   const Matrix mm = m.smoothing_matrix();

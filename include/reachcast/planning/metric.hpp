@@ -132,9 +132,9 @@ class TrajectoryMetric {
   /// free offset): the joint-limit projection's metric.
   const BandMatrix& fixed_end_precision() const { return fixed_end_; }
 
-  /// Correlated noise ε = σ_d · L z, z ~ N(0, I) drawn from `rng` waypoint by waypoint (all rows of
-  /// a waypoint, then the next waypoint).
-  /// Held waypoints get exactly 0. Allocates nothing.
+  /// Correlated noise ε = σ_d · L z, z ~ N(0, I) drawn from `rng` waypoint by waypoint (the rows
+  /// with σ_d ≠ 0 of a waypoint, then the next waypoint). Rows with σ_d = 0 and held waypoints
+  /// get exactly 0. Allocates nothing.
   /// @param sigma per-row scale (rows of `noise`).
   /// @param noise rows × N, overwritten.
   void sample(RandomStream& rng,
