@@ -95,7 +95,8 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
                          const Eigen::Ref<const Vector>& upper,
                          Eigen::Ref<Vector> x,
                          BoxQpWorkspace* ws,
-                         int max_iterations) {
+                         int max_iterations,
+                         const Matrix* factor) {
   const int n = a.size(), b = a.bandwidth;
   check_argument(target.size() == n && lower.size() == n && upper.size() == n && x.size() == n,
                  "solve_box_qp(): vectors must have the metric's size ", n);
@@ -108,13 +109,15 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
   double* diff = ws->difference.data();
   int* state = ws->state.data();
 
-  bool clamped = false;
+  bool clamped = false, any_fixed = false, finite = true;
   for (int i = 0; i < n; ++i) {
+    finite = finite && std::isfinite(t[i]);
     if (!(lower[i] <= upper[i])) {
       result.status = BoxQpStatus::infeasible;
       return result;
     }
     if (lower[i] == upper[i]) {
+      any_fixed = true;
       state[i] = kFixed;
       x[i] = lower[i];
       clamped = clamped || t[i] != lower[i];
@@ -196,15 +199,27 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
   }
   const int dual_cap = std::min(max_iterations, 2 * n + 10);
   bool solved = false;
+  // With every variable free at x = target the gradient is 0, so the first step is 0 and holds
+  // nothing: take its factor from `factor` and go on to the first hold.
+  bool first_step_known = factor != nullptr && !any_fixed && finite && factor->cols() == n &&
+                          factor->rows() == b + 1 && dual_cap > 0;
   while (result.iterations < dual_cap) {
-    const int nf = subspace_step();
-    if (nf < 0) {
-      result.status = BoxQpStatus::not_positive_definite;
-      return result;
+    if (first_step_known) {
+      first_step_known = false;
+      ++result.iterations;
+      ws->reduced.leftCols(n) = *factor;
+      for (int i = 0; i < n; ++i) ws->free_index[i] = i;
+      factored = n;
+    } else {
+      const int nf = subspace_step();
+      if (nf < 0) {
+        result.status = BoxQpStatus::not_positive_definite;
+        return result;
+      }
+      for (int c = 0; c < nf; ++c) x[ws->free_index[c]] += p[c];
+      gradient_current = false;
+      update_gradient();
     }
-    for (int c = 0; c < nf; ++c) x[ws->free_index[c]] += p[c];
-    gradient_current = false;
-    update_gradient();
     // Release the held variable with the most negative multiplier, if any.
     double worst = -multiplier_tol;
     int release = -1;
@@ -296,6 +311,16 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
   return result;
 }
 
+Matrix full_band_factor(const BandMatrix& a) {
+  const int n = a.size(), b = a.bandwidth;
+  Matrix factor(b + 1, n);
+  for (int c = 0; c < n; ++c) {
+    for (int k = 0; k <= b; ++k) factor(k, c) = c + k < n ? a(c + k, c) : 0.0;
+  }
+  if (!band_cholesky_from(factor, 0)) return Matrix();
+  return factor;
+}
+
 const OptionTable<JointLimitProjectionOptions>& JointLimitProjectionOptions::fields() {
   static const OptionTable<JointLimitProjectionOptions> table = [] {
     using S = JointLimitProjectionOptions;
@@ -329,6 +354,7 @@ JointLimitProjection::JointLimitProjection(BandMatrix metric, JointLimitProjecti
     : metric_(std::move(metric)), options_(options) {
   check_argument(metric_.size() > 0, "JointLimitProjection: empty metric");
   options_.validate();
+  factor_ = full_band_factor(metric_);
 }
 
 bool JointLimitProjection::within_limits(const Eigen::Ref<const Matrix>& positions,
@@ -362,8 +388,9 @@ JointLimitResult JointLimitProjection::project(Eigen::Ref<Matrix> positions,
     for (int i = 0; i < n; ++i) ws->target[i] = positions(d, i + 1);
     ws->lower.setConstant(lo);
     ws->upper.setConstant(hi);
-    const BoxQpResult qp = solve_box_qp(metric_, ws->target, ws->lower, ws->upper, ws->solution,
-                                        &ws->qp, options_.max_iterations);
+    const BoxQpResult qp =
+        solve_box_qp(metric_, ws->target, ws->lower, ws->upper, ws->solution, &ws->qp,
+                     options_.max_iterations, factor_.size() > 0 ? &factor_ : nullptr);
     result.iterations += qp.iterations;
     if (qp.status == BoxQpStatus::infeasible || qp.status == BoxQpStatus::not_positive_definite) {
       result.status = JointLimitStatus::infeasible;

@@ -98,6 +98,29 @@ TEST(BoxQp, SatisfiesKktOnRandomInstances) {
   EXPECT_GT(with_active, kNumTrials / 2);  // the instances do exercise the bounds
 }
 
+// The first factorisation taken from full_band_factor gives the same minimiser, to the bit, with
+// the same count of factorisations.
+TEST(BoxQp, PrecomputedFirstFactorGivesTheSameSolution) {
+  RandomStream rng(31);
+  BoxQpWorkspace ws, ws_factored;
+  int used = 0;
+  for (int trial = 0; trial < kNumTrials; ++trial) {
+    const Instance p = random_instance(rng);
+    const Matrix factor = full_band_factor(p.a);
+    ASSERT_EQ(factor.cols(), p.a.size());
+    Vector x(p.target.size()), y(p.target.size());
+    const BoxQpResult r = solve_box_qp(p.a, p.target, p.lower, p.upper, x, &ws);
+    const BoxQpResult q =
+        solve_box_qp(p.a, p.target, p.lower, p.upper, y, &ws_factored, 0, &factor);
+    ASSERT_EQ(r.status, q.status) << "trial " << trial;
+    ASSERT_EQ(r.iterations, q.iterations) << "trial " << trial;
+    ASSERT_EQ(r.num_active, q.num_active) << "trial " << trial;
+    ASSERT_EQ(x, y) << "trial " << trial;
+    used += r.iterations > 0 && (p.lower.array() < p.upper.array()).all();
+  }
+  EXPECT_GT(used, kNumTrials / 2);  // most instances took the shortcut
+}
+
 TEST(BoxQp, FeasibleTargetIsReturnedUnchanged) {
   const BandMatrix a = finite_difference_precision(50, SmoothnessOrder::acceleration);
   Vector t = Vector::LinSpaced(50, -0.5, 0.5), x(50);

@@ -49,13 +49,20 @@ struct BoxQpResult {
 /// wrong-sign multipliers; about one band factorisation per held variable), with a primal
 /// active-set fallback (feasible iterates, finite termination) after 2n + 10 factorisations.
 /// @param max_iterations cap on factorisations (0 = 10·n + 20).
+/// @param factor optional: full_band_factor(a). The first factorisation, with every variable free
+/// (when none is fixed), is then copied from it instead of computed; the results are the same.
 BoxQpResult solve_box_qp(const BandMatrix& a,
                          const Eigen::Ref<const Vector>& target,
                          const Eigen::Ref<const Vector>& lower,
                          const Eigen::Ref<const Vector>& upper,
                          Eigen::Ref<Vector> x,
                          BoxQpWorkspace* workspace,
-                         int max_iterations = 0);
+                         int max_iterations = 0,
+                         const Matrix* factor = nullptr);
+
+/// The band Cholesky factor of `a` as solve_box_qp computes it with every variable free
+/// ((bandwidth + 1) × n, zero past the end); empty if `a` is not positive definite.
+Matrix full_band_factor(const BandMatrix& a);
 
 /// Options of JointLimitProjection.
 struct JointLimitProjectionOptions {
@@ -120,6 +127,7 @@ class JointLimitProjection {
 
  private:
   BandMatrix metric_;
+  Matrix factor_;  // full_band_factor(metric_): every QP's first factorisation
   JointLimitProjectionOptions options_;
 };
 
