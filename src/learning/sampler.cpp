@@ -228,7 +228,7 @@ SamplerResult sample_demonstrations(const std::vector<Demonstration>& demonstrat
   Matrix demo_phi(num_features, num_demos);
   std::vector<FeatureContext> contexts;
   contexts.reserve(size_t(num_demos));
-  // Per-waypoint penetration of each demonstration that collides itself (empty if it does not).
+  // Per demonstration, the penetration a sample may reach at each waypoint (evaluate_within).
   std::vector<std::vector<double>> allowed_depth(demonstrations.size());
   for (const Demonstration& demo : demonstrations) {
     contexts.push_back(feature_context(demo, model, scene));
