@@ -104,7 +104,6 @@ void add_experiment(CLI::App& app) {
       "at observed fractions 0.1 ... 0.9 (OUT/online.csv, OUT/report.md)");
   struct OnlineArgs {
     std::string train, test, scene, output;
-    OnlineExperimentOptions options;
   };
   auto onl_args = std::make_shared<OnlineArgs>();
   onl->add_option("--train", onl_args->train, "Training folder (human_one/, human_two/)")
@@ -114,22 +113,9 @@ void add_experiment(CLI::App& app) {
       ->required();
   onl->add_option("--scene", onl_args->scene, "Scene JSON (candidate goals, GMM-GMR's classes)");
   onl->add_option("-o,--output", onl_args->output, "Output folder")->required();
-  onl->add_option("--runs", onl_args->options.runs, "Runs of ioc per test motion")
-      ->capture_default_str();
-  onl->add_option("--seed", onl_args->options.seed, "Seed")->check(kSeed)->capture_default_str();
-  onl->add_option("--threads", onl_args->options.threads, "Worker threads (0 = all cores)")
-      ->capture_default_str();
-  onl->add_option("--weights", onl_args->options.weights,
-                  "Weights file to use instead of learning (its online model if it has one)");
-  onl->add_option("--methods", onl_args->options.methods,
-                  "Methods: ioc, min-jerk, gmm-gmr, nearest-neighbour")
-      ->delimiter(',');
-  onl->add_option("--iterations", onl_args->options.online.iterations,
-                  "STOMP iterations of each warm-started ioc plan")
-      ->capture_default_str();
-  onl->add_flag("--force", onl_args->options.force, "Overwrite an existing output folder");
-  onl->callback([onl_args] {
-    OnlineExperimentOptions o = onl_args->options;
+  auto onl_options = add_options<OnlineExperimentOptions>(onl);
+  onl->callback([onl_args, onl_options] {
+    OnlineExperimentOptions o = onl_options->build();
     o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
     const HumanModel model = HumanModel::load_default();
     const OnlineExperimentResult r = run_online_experiment(

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/experiments/experiment.hpp"
+#include "reachcast/experiments/online.hpp"
 #include "reachcast/pipeline.hpp"
 
 namespace reachcast::cli {
@@ -34,7 +35,10 @@ void add_options_command(CLI::App& app) {
     bool json = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("COMMAND", args->command, "predict, learn or experiment")->required();
+  cmd->add_option(
+         "COMMAND", args->command,
+         "predict, learn, experiment (its protocols but online), experiment-online or stream")
+      ->required();
   cmd->add_option("--profile", args->profile, "Show the values of a profile")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "One JSON document instead of text");
@@ -44,9 +48,14 @@ void add_options_command(CLI::App& app) {
       print_options<PredictOptions>(profile, args->json);
     } else if (args->command == "learn") {
       print_options<LearnOptions>(profile, args->json);
+    } else if (args->command == "stream") {
+      print_options<OnlineOptions>(profile, args->json);
+    } else if (args->command == "experiment-online") {
+      print_options<OnlineExperimentOptions>(profile, args->json);
     } else {
       check_option(args->command == "experiment", "options: '", excerpt(args->command),
-                   "' is not a command with options, expected predict, learn or experiment");
+                   "' is not a command with options, expected predict, learn, experiment, "
+                   "experiment-online or stream");
       print_options<ExperimentOptions>(profile, args->json);
     }
   });

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "option_args.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/pipeline.hpp"
 #include "reachcast/prediction/stream.hpp"
@@ -15,7 +16,6 @@ void add_stream(CLI::App& app) {
       "per 0.1 s of recording time on stdout (docs/formats.md)");
   struct Args {
     std::string weights, scene, goals, limits;
-    OnlineOptions options;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--weights", args->weights,
@@ -27,18 +27,8 @@ void add_stream(CLI::App& app) {
                   "weights file's)");
   cmd->add_option("--limits", args->limits,
                   "Joint limits JSON (default: the weights file's, else the shipped T-RO limits)");
-  cmd->add_option("--seed", args->options.seed, "Seed of the plans")
-      ->check(kSeed)
-      ->capture_default_str();
-  cmd->add_option("--iterations", args->options.iterations,
-                  "STOMP iterations of each warm-started plan")
-      ->capture_default_str();
-  cmd->add_option("--waypoints", args->options.num_waypoints, "Waypoints of each plan")
-      ->capture_default_str();
-  cmd->add_option("--threads", args->options.threads,
-                  "Threads of the plans of one update (0 = all cores); results do not depend on it")
-      ->capture_default_str();
-  cmd->callback([args] {
+  auto options = add_options<OnlineOptions>(cmd);
+  cmd->callback([args, options] {
     const HumanModel model = HumanModel::load_default();
     const FeatureWeights weights = load_weights(args->weights);
     OnlineModel online;
@@ -51,7 +41,7 @@ void add_stream(CLI::App& app) {
     const JointLimits limits = resolve_limits(args->limits, &weights);
     Scene scene;
     if (!args->scene.empty()) scene = Scene::load(args->scene);
-    OnlinePredictor predictor(model, weights, &scene, online, limits, args->options);
+    OnlinePredictor predictor(model, weights, &scene, online, limits, options->build());
     const StreamSummary s = run_stream(std::cin, std::cout, &predictor);
     std::cerr << "stream: " << s.frames << " frames, " << s.updates << " updates, " << s.errors
               << " malformed line(s)\n";

@@ -686,6 +686,32 @@ std::string report(const OnlineExperimentOptions& options,
 
 }  // namespace
 
+const OptionTable<OnlineExperimentOptions>& OnlineExperimentOptions::fields() {
+  static const OptionTable<OnlineExperimentOptions> table = [] {
+    using S = OnlineExperimentOptions;
+    OptionTable<S> t;
+    t.field("runs", &S::runs, "runs of ioc per test motion")
+        .field("seed", &S::seed, "seed")
+        .field("threads", &S::threads, "worker threads (0 = all cores)")
+        .field("force", &S::force, "overwrite an existing output folder")
+        .field("weights", &S::weights,
+               "weights file to use instead of learning (its online model if it has one)")
+        .field("fractions", &S::fractions, "observed fractions scored")
+        .field("methods", &S::methods, "methods: ioc, min-jerk, gmm-gmr, nearest-neighbour")
+        .nested("learn", &S::learn)
+        .nested("online", &S::online, {"seed", "threads"})
+        .flag("runs", {"--runs"})
+        .flag("seed", {"--seed"})
+        .flag("threads", {"--threads"})
+        .flag("weights", {"--weights"})
+        .flag("methods", {"--methods"})
+        .flag("online.iterations", {"--iterations"})
+        .flag("force", {"--force", OptionFlag::Style::sets_true});
+    return t;
+  }();
+  return table;
+}
+
 void OnlineExperimentOptions::validate() const {
   check_option(runs >= 1, "runs = ", runs, ". Violated constraint: runs >= 1");
   check_option(threads >= 0 && threads <= kMaxThreads, "threads = ", threads,

@@ -375,6 +375,31 @@ Matrix quintic_to_rest(const Vector& from,
   return out;
 }
 
+const OptionTable<OnlineOptions>& OnlineOptions::fields() {
+  static const OptionTable<OnlineOptions> table = [] {
+    using S = OnlineOptions;
+    OptionTable<S> t;
+    t.field("update_period", &S::update_period, "recording time between updates (s)")
+        .field("num_waypoints", &S::num_waypoints, "waypoints of each plan")
+        .field("first_iterations", &S::first_iterations, "STOMP iterations of a goal's first plan")
+        .field("iterations", &S::iterations, "STOMP iterations of a warm-started plan")
+        .field("history", &S::history, "observed configurations handed to each plan")
+        .field("report_probability", &S::report_probability,
+               "goals at least this likely get their remainder in the update")
+        .field("partner_decay", &S::partner_decay,
+               "time constant of the partner forecast's velocity decay (s)")
+        .field("seed", &S::seed, "seed of the plans")
+        .field("threads", &S::threads, "plans of one update in parallel (0 = all cores)")
+        .nested("stomp", &S::stomp, {"num_waypoints", "num_threads", "max_iterations"})
+        .flag("seed", {"--seed"})
+        .flag("iterations", {"--iterations"})
+        .flag("num_waypoints", {"--waypoints"})
+        .flag("threads", {"--threads"});
+    return t;
+  }();
+  return table;
+}
+
 void OnlineOptions::validate() const {
   auto check = [](bool ok, const char* field, double value, const char* constraint) {
     check_option(ok, "OnlineOptions::", field, " = ", value, ". Violated constraint: ", constraint);

@@ -549,6 +549,12 @@ TEST(Cli, OptionsListsEveryKeyAndTheProfile) {
   EXPECT_EQ(j["stomp"]["seed_timing"], "uniform");
   EXPECT_EQ(j["learn"]["sampler"]["limits_in_sampling_metric"], false);
   expect_one_line_error(run("options bogus"), "bogus");
+  const CliRun stream = run("options stream --json");
+  EXPECT_EQ(stream.code, 0) << stream.err;
+  EXPECT_EQ(nlohmann::json::parse(stream.out)["stomp"]["num_rollouts"], 10);
+  const CliRun online = run("options experiment-online");
+  EXPECT_EQ(online.code, 0) << online.err;
+  EXPECT_THAT(online.out, HasSubstr("online.first_iterations = 40"));
 }
 
 TEST(Cli, PredictRefusesBadInputAndNeedsACost) {

@@ -84,8 +84,8 @@ TEST(StreamCommand, CorruptedLineIsReportedAndLaterUpdatesStillCome) {
   const std::string command = std::string(REACHCAST_CLI) + " stream --weights '" +
                               weights.string() + "' --scene '" +
                               (testing::shared_data() / "tro2016" / "scene.json").string() +
-                              "' --waypoints 30 --iterations 4 < '" + input.string() + "' > '" +
-                              output.string() + "' 2>/dev/null";
+                              "' --waypoints 30 --iterations 4 --set stomp.num_rollouts=6 < '" +
+                              input.string() + "' > '" + output.string() + "' 2>/dev/null";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "reachcast/experiments/experiment.hpp"
+#include "reachcast/experiments/online.hpp"
 #include "reachcast/pipeline.hpp"
 
 namespace reachcast {
@@ -176,6 +177,21 @@ TEST(Options, EveryLibraryStructRoundTrips) {
   expect_round_trip(PredictOptions{});
   expect_round_trip(ExperimentOptions{});
   expect_round_trip(ExperimentOptions::original_2016());
+  expect_round_trip(OnlineOptions{});
+  expect_round_trip(OnlineExperimentOptions{});
+}
+
+TEST(Options, OnlineKeysReachThePlansButNotWhatThePredictorSets) {
+  OnlineExperimentOptions o;
+  set_option(&o, "online.stomp.num_rollouts=14");
+  set_option(&o, "online.first_iterations=25");
+  EXPECT_EQ(o.online.stomp.num_rollouts, 14);
+  EXPECT_EQ(o.online.first_iterations, 25);
+  // Set per plan or per row by the predictor and the experiment: not keys.
+  for (const char* hidden : {"online.stomp.num_waypoints=5", "online.stomp.max_iterations=5",
+                             "online.stomp.num_threads=2", "online.seed=3", "online.threads=2"}) {
+    EXPECT_THROW(set_option(&o, hidden), OptionError) << hidden;
+  }
 }
 
 TEST(Options, TheOriginalProfileChangesOnlyWhatDiffersFrom2016) {

@@ -45,6 +45,9 @@ struct OnlineExperimentOptions {
   OnlineOptions online;
   std::function<void(const std::string&)> progress;
 
+  /// The fields for --set (`reachcast options experiment-online`); online.seed and
+  /// online.threads are set per row.
+  static const OptionTable<OnlineExperimentOptions>& fields();
   /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };

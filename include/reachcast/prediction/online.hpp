@@ -25,6 +25,7 @@
 
 #include <array>
 
+#include "reachcast/core/options.hpp"
 #include "reachcast/core/trajectory.hpp"
 #include "reachcast/core/types.hpp"
 #include "reachcast/features/weights.hpp"
@@ -118,12 +119,21 @@ struct OnlineOptions {
   std::uint64_t seed = 1;
   int threads =
       1;  ///< plans of one update in parallel (0 = all cores); results do not depend on it
+  /// The plans' options. Fewer rollouts than offline (10, 3 of them reused): online plans are
+  /// warm-started at every update, and the screening in docs/results.md ("Online rollouts") found
+  /// goal accuracy and remainder DTW level with 20 for half the latency.
   StompOptions stomp = [] {
     StompOptions o;
     o.num_threads = 1;
+    o.num_rollouts = 10;
+    o.num_reused_rollouts = 3;
     return o;
   }();
 
+  /// The fields for --set (`reachcast options stream`); stomp.num_waypoints,
+  /// stomp.max_iterations and stomp.num_threads are set by num_waypoints, the iteration counts
+  /// and threads.
+  static const OptionTable<OnlineOptions>& fields();
   /// @throws OptionError naming the field, its value and the constraint.
   void validate() const;
 };
