@@ -56,7 +56,7 @@ set(REACHCAST_PYTHON_MODULE ON PARENT_SCOPE)
 
 if(REACHCAST_BUILD_TESTS)
   # python/tests with pytest, one test per file; test_examples runs examples/python as scripts.
-  foreach(file IN ITEMS model io features learning prediction evaluation experiments examples)
+  foreach(file IN ITEMS model io features learning prediction online evaluation experiments examples)
     add_test(NAME Python.${file}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
         ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${file}.py

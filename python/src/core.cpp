@@ -4,6 +4,7 @@
 #include "bindings.hpp"
 #include "reachcast/experiments/experiment.hpp"
 #include "reachcast/pipeline.hpp"
+#include "reachcast/prediction/online.hpp"
 
 namespace reachcast::python {
 
@@ -81,12 +82,16 @@ void bind_core(py::module_& m) {
         const Profile p = parse_enum<Profile>(profile, "profile");
         if (command == "predict") return option_list(options_for<PredictOptions>(p));
         if (command == "learn") return option_list(options_for<LearnOptions>(p));
+        if (command == "stream") return option_list(options_for<OnlineOptions>(p));
         check_option(command == "experiment", "options: '", excerpt(command),
-                     "' is not a command with options, expected predict, learn or experiment");
+                     "' is not a command with options, expected predict, learn, stream or "
+                     "experiment");
         return option_list(options_for<ExperimentOptions>(p));
       },
       py::arg("command"), py::arg("profile") = "default",
-      "The option keys of predict, learn or experiment (the keys of their `options` dicts): a "
+      "The option keys of predict, learn, stream (OnlinePredictor) or experiment (the keys of "
+      "their "
+      "`options` dicts): a "
       "list of {key, value, help, is_default}, values of `profile` (as `reachcast options`).");
 }
 

@@ -1,6 +1,7 @@
 // learning: training pairs, feature weights and Goalset-PIIRL learning from folders.
 #include "bindings.hpp"
 #include "reachcast/pipeline.hpp"
+#include "reachcast/prediction/online.hpp"
 
 namespace reachcast::python {
 
@@ -64,8 +65,8 @@ void bind_learning(py::module_& m) {
   m.def(
       "learn",
       [](const fs::path& recordings, const fs::path& partners, const py::object& scene,
-         const py::object& limits, const py::object& options, const std::string& profile,
-         const HumanModel* model) {
+         const py::object& limits, bool online, const py::object& options,
+         const std::string& profile, const HumanModel* model) {
         LearnOptions o = profile_options<LearnOptions>(profile);
         apply_options(&o, options);
         o.validate();
@@ -77,13 +78,22 @@ void bind_learning(py::module_& m) {
         py::gil_scoped_release release;
         return reading({active, partner, limits_path}, [&] {
           const TrainingData training = load_training(active, partner, limits_path, hm);
-          return learn(hm, training, scene_ptr, o);
+          LearnResult result = learn(hm, training, scene_ptr, o);
+          if (online) {
+            OnlineOptions fit;
+            fit.threads = o.threads;
+            store_online_model(fit_online_model(hm, training.pairs, scene_ptr, result.weights,
+                                                training.limits, fit),
+                               &result.weights);
+          }
+          return result;
         });
       },
       py::arg("recordings"), py::arg("partners"), py::arg("scene") = py::none(),
-      py::arg("limits") = py::none(), py::arg("options") = py::none(),
+      py::arg("limits") = py::none(), py::arg("online") = false, py::arg("options") = py::none(),
       py::arg("profile") = "default", py::arg("model") = nullptr,
-      "Goalset-PIIRL from the recordings of two folders (as `reachcast learn`): `options` maps "
+      "Goalset-PIIRL from the recordings of two folders (as `reachcast learn`; `online` as its "
+      "--online: the weights also get the online model of OnlinePredictor): `options` maps "
       "the keys of `reachcast options learn` to values, applied over `profile` "
       "(\"default\" or \"original-2016\").");
 }

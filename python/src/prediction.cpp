@@ -1,11 +1,171 @@
 // prediction: the registry of methods and the prediction of recorded reaches.
+#include <memory>
+
 #include "bindings.hpp"
 #include "reachcast/pipeline.hpp"
+#include "reachcast/prediction/online.hpp"
 #include "reachcast/prediction/registry.hpp"
+#include "reachcast/prediction/stream.hpp"
 
 namespace reachcast::python {
+namespace {
+
+/// An online predictor with what it refers to (model, scene) kept alive beside it.
+struct PyOnlinePredictor {
+  const HumanModel* model = nullptr;
+  std::shared_ptr<const Scene> scene;
+  std::unique_ptr<OnlinePredictor> predictor;
+};
+
+Configuration configuration_from(const Array& values, const char* what) {
+  const Matrix m = columns_from(values, kNumDof, what);
+  check_input(m.cols() == 1, what, ": ", m.cols(), " configurations, expected one of ", kNumDof,
+              " values");
+  return m.col(0);
+}
+
+void bind_online(py::module_& m) {
+  py::class_<GoalForecast>(m, "GoalForecast", "One candidate goal of an online update.")
+      .def_readonly("name", &GoalForecast::name)
+      .def_property_readonly("position",
+                             [](const GoalForecast& g) {
+                               return vector_of({g.position.x(), g.position.y(), g.position.z()});
+                             })
+      .def_readonly("probability", &GoalForecast::probability)
+      .def_readonly("delta", &GoalForecast::delta, "C*(now -> g) - C*(start -> g).")
+      .def_readonly("arrival_time", &GoalForecast::arrival_time,
+                    "Predicted end of the reach (s, recording time).")
+      .def_readonly("status", &GoalForecast::status, "The plan's status, or why there is none.")
+      .def_readonly("reported", &GoalForecast::reported,
+                    "The remainder is filled (the most likely goal and those at least "
+                    "report_probability likely).")
+      .def_property_readonly(
+          "positions", [](const GoalForecast& g) { return rows_of(g.remainder.positions); },
+          "Remainder configurations (N, 23) from the last observed frame; empty if not reported.")
+      .def_property_readonly(
+          "palm", [](const GoalForecast& g) { return rows_of(g.palm); },
+          "Palm positions (N, 3) of the remainder.")
+      .def_property_readonly(
+          "dt", [](const GoalForecast& g) { return g.remainder.dt; },
+          "Time between the remainder's waypoints (s); waypoint 0 is the last observed frame.")
+      .def("__repr__", [](const GoalForecast& g) {
+        return "<reachcast.GoalForecast " + g.name + " p=" + std::to_string(g.probability) + ">";
+      });
+
+  py::class_<OnlineUpdate>(m, "OnlineUpdate", "One update of the online predictor.")
+      .def_readonly("time", &OnlineUpdate::time, "Recording time of the last frame (s).")
+      .def_readonly("frames", &OnlineUpdate::frames)
+      .def_readonly("goals", &OnlineUpdate::goals)
+      .def_property_readonly(
+          "most_likely",
+          [](const OnlineUpdate& u) -> py::object {
+            if (u.most_likely < 0) return py::none();
+            return py::str(u.goals[size_t(u.most_likely)].name);
+          },
+          "Name of the most likely goal (None without frames).")
+      .def_property_readonly(
+          "probabilities",
+          [](const OnlineUpdate& u) {
+            std::vector<double> p;
+            for (const auto& g : u.goals) p.push_back(g.probability);
+            return vector_of(p);
+          },
+          "The posterior, in goal order.")
+      .def_readonly("status", &OnlineUpdate::status, "ok, no_frames or no_plan.")
+      .def_property_readonly("latency_ms",
+                             [](const OnlineUpdate& u) { return u.latency_seconds * 1e3; })
+      .def("to_json", &update_json, "The JSON object `reachcast stream` writes for this update.")
+      .def("brief_report", &OnlineUpdate::brief_report)
+      .def("__repr__", [](const OnlineUpdate& u) {
+        return "<reachcast.OnlineUpdate " + u.brief_report() + ">";
+      });
+
+  py::class_<PyOnlinePredictor>(
+      m, "OnlinePredictor",
+      "Online prediction of a reach as it happens (as `reachcast stream`): observe() each frame, "
+      "update() when update_due(); one instance per stream.")
+      .def(py::init([](const py::object& weights, const py::object& scene, const py::object& goals,
+                       const py::object& limits, const py::object& options,
+                       const HumanModel* model) {
+             PyOnlinePredictor p;
+             p.model = &model_or_default(model);
+             FeatureWeights w;
+             if (py::isinstance<FeatureWeights>(weights)) {
+               w = weights.cast<FeatureWeights>();
+             } else {
+               const std::string path = path_from(weights);
+               w = reading({path}, [&] { return load_weights(path); });
+             }
+             OnlineModel online;
+             const bool stored = online_model_from_weights(w, &online);
+             if (!goals.is_none()) {
+               const std::string path = path_from(goals);
+               online.goals = reading({path}, [&] { return load_goals(path); });
+             }
+             check_input(stored || !goals.is_none(), w.source.empty() ? "weights" : w.source,
+                         ": online: missing, expected the online model (learn with "
+                         "online=True) or candidate goals with goals=FILE");
+             if (online.prior.size() != Index(online.goals.size())) online.prior.resize(0);
+             const std::string limits_path = path_from(limits);
+             const JointLimits joint_limits =
+                 reading({limits_path}, [&] { return resolve_limits(limits_path, &w); });
+             p.scene = std::make_shared<const Scene>(scene_from(scene));
+             OnlineOptions o;
+             apply_options(&o, options);
+             o.validate();
+             p.predictor = std::make_unique<OnlinePredictor>(*p.model, w, p.scene.get(), online,
+                                                             joint_limits, o);
+             return p;
+           }),
+           py::arg("weights"), py::arg("scene") = py::none(), py::arg("goals") = py::none(),
+           py::arg("limits") = py::none(), py::arg("options") = py::none(),
+           py::arg("model") = nullptr,
+           "`weights` (FeatureWeights or a path) with an online model (learn(..., online=True)), "
+           "or candidate goals from `goals` (a goals JSON path); `limits` a joint-limits file "
+           "(default: the weights', else the shipped T-RO limits); `options` maps the keys of "
+           "`reachcast options stream` to values.")
+      .def(
+          "observe",
+          [](PyOnlinePredictor& p, double time, const Array& active, const py::object& partner) {
+            const Configuration q = configuration_from(active, "active");
+            if (partner.is_none()) {
+              p.predictor->observe(time, q);
+            } else {
+              const Configuration other = configuration_from(partner.cast<Array>(), "partner");
+              p.predictor->observe(time, q, &other);
+            }
+          },
+          py::arg("time"), py::arg("active"), py::arg("partner") = py::none(),
+          "Adds a frame: recording time (s, increasing), the active person's configuration (23 "
+          "values in dof_names() order) and optionally the partner's.")
+      .def(
+          "update_due", [](const PyOnlinePredictor& p) { return p.predictor->update_due(); },
+          "True at the first frame and whenever update_period has passed.")
+      .def(
+          "update",
+          [](PyOnlinePredictor& p, std::optional<double> remaining) {
+            py::gil_scoped_release release;
+            return p.predictor->update(remaining);
+          },
+          py::arg("remaining") = py::none(),
+          "The goal posterior and the remainders from the frames so far; `remaining` (s) replaces "
+          "the duration model's estimate.")
+      .def(
+          "reset", [](PyOnlinePredictor& p) { p.predictor->reset(); },
+          "Forgets every frame and plan (a new reach).")
+      .def_property_readonly("frames",
+                             [](const PyOnlinePredictor& p) { return p.predictor->frames(); })
+      .def_property_readonly("goal_names", [](const PyOnlinePredictor& p) {
+        std::vector<std::string> names;
+        for (const auto& g : p.predictor->online().goals) names.push_back(g.name);
+        return names;
+      });
+}
+
+}  // namespace
 
 void bind_prediction(py::module_& m) {
+  bind_online(m);
   m.def(
       "methods",
       [] {

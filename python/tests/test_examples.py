@@ -46,3 +46,13 @@ def test_readme_python_example(source_dir, tmp_path):
     script.write_text(code)
     out = run([script], source_dir)
     assert "(N, 23)" not in out and re.search(r"\(\d+, 23\)", out)
+
+
+def test_online_goal(source_dir, shared_data, tmp_path):
+    out = run([source_dir / "examples/python/online_goal.py"], tmp_path, shared_data)
+    goals = out.splitlines()[0].removeprefix("goals: ").split(", ")
+    updates = re.findall(r"^t +([\d.]+) s: (\S+) +p ([\d.]+), arrives at ([\d.]+) s", out, re.M)
+    assert len(goals) >= 2 and len(updates) >= 5
+    for t, goal, p, arrival in updates:
+        assert goal in goals and 0 < float(p) <= 1 and float(arrival) >= float(t)
+    assert re.search(r"^recorded: ends at [\d.]+ s nearest (\S+)$", out, re.M).group(1) in goals

@@ -63,7 +63,7 @@ def test_learn_options_profiles_and_errors(embedded, tmp_path):
     missing = tmp_path / "human_one"
     with pytest.raises(FileNotFoundError, match=str(missing)):
         reachcast.learn(missing, embedded / "human_two")
-    with pytest.raises(ValueError, match="expected predict, learn or experiment"):
+    with pytest.raises(ValueError, match="expected predict, learn, stream or experiment"):
         reachcast.options("plan")
 
 
