@@ -84,27 +84,33 @@ bool band_cholesky_kernel(double* data, Index stride, int n, int b_runtime, int 
   return true;
 }
 
+// Each x[i] depends on the one before, so the solves are a chain of latencies. Both passes
+// subtract the newest value last, so only one subtraction per row waits for it, and the
+// reciprocal of the diagonal does not depend on x, so a multiplication replaces the division on
+// the chain (the results may differ from the textbook order's in the last bits).
 template <int B>
 void band_solve_kernel(const double* data, Index stride, int n, int b_runtime, double* x) {
   const int b = B > 0 ? B : b_runtime;
   for (int i = 0; i < n; ++i) {  // L y = x
+    const double inverse = 1.0 / data[Index(i) * stride];
     double s = x[i];
     if (i >= b) {
       for (int k = i - b; k < i; ++k) s -= data[Index(k) * stride + (i - k)] * x[k];
     } else {
       for (int k = 0; k < i; ++k) s -= data[Index(k) * stride + (i - k)] * x[k];
     }
-    x[i] = s / data[Index(i) * stride];
+    x[i] = s * inverse;
   }
   for (int i = n - 1; i >= 0; --i) {  // Lᵀ z = y
     const double* col_i = data + Index(i) * stride;
+    const double inverse = 1.0 / col_i[0];
     double s = x[i];
     if (i + b <= n - 1) {
-      for (int k = i + 1; k <= i + b; ++k) s -= col_i[k - i] * x[k];
+      for (int k = i + b; k > i; --k) s -= col_i[k - i] * x[k];
     } else {
-      for (int k = i + 1; k <= n - 1; ++k) s -= col_i[k - i] * x[k];
+      for (int k = n - 1; k > i; --k) s -= col_i[k - i] * x[k];
     }
-    x[i] = s / col_i[0];
+    x[i] = s * inverse;
   }
 }
 
@@ -115,6 +121,10 @@ void BandMatrix::multiply(const double* x, double* y) const {
   const Index stride = lower.rows();
   const double* data = lower.data();
   switch (bandwidth) {
+    case 2:
+      return band_multiply<2>(data, stride, n, 2, x, y);
+    case 3:
+      return band_multiply<3>(data, stride, n, 3, x, y);
     case 4:
       return band_multiply<4>(data, stride, n, 4, x, y);
     case 5:
@@ -149,6 +159,10 @@ bool band_cholesky_from(Eigen::Ref<Matrix> l, int first_column) {
   const Index stride = l.outerStride();
   double* data = l.data();
   switch (b) {
+    case 2:
+      return band_cholesky_kernel<2>(data, stride, n, 2, first_column);
+    case 3:
+      return band_cholesky_kernel<3>(data, stride, n, 3, first_column);
     case 4:
       return band_cholesky_kernel<4>(data, stride, n, 4, first_column);
     case 5:
@@ -163,6 +177,10 @@ void band_cholesky_solve(const Eigen::Ref<const Matrix>& l, double* x) {
   const Index stride = l.outerStride();
   const double* data = l.data();
   switch (b) {
+    case 2:
+      return band_solve_kernel<2>(data, stride, n, 2, x);
+    case 3:
+      return band_solve_kernel<3>(data, stride, n, 3, x);
     case 4:
       return band_solve_kernel<4>(data, stride, n, 4, x);
     case 5:
