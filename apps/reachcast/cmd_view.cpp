@@ -38,7 +38,7 @@ void add_view(CLI::App& app) {
       "Write a self-contained HTML page (3D, in a browser) of a recording, its partner, the scene "
       "and predictions");
   struct Args {
-    std::string recording, partner, scene, title, output;
+    std::string recording, partner, scene, title, output, online;
     std::vector<std::string> predictions;
   };
   auto args = std::make_shared<Args>();
@@ -50,6 +50,9 @@ void add_view(CLI::App& app) {
   cmd->add_option(
       "--prediction", args->predictions,
       "Predicted motion (50- or 12-column CSV, e.g. from reachcast predict); repeatable");
+  cmd->add_option("--online", args->online,
+                  "Online updates over the recording: the output of reachcast stream fed with it "
+                  "(goal probabilities and the predicted remainder at each update)");
   cmd->add_option("--title", args->title, "Title of the page (default: the recording's name)");
   cmd->add_option("-o,--output", args->output, "HTML page to write")->required();
   cmd->callback([args] {
@@ -63,16 +66,18 @@ void add_view(CLI::App& app) {
     std::vector<Recording> predictions;
     for (const auto& p : args->predictions) predictions.push_back(read_recording(p));
     const std::string name = fs::path(args->recording).stem().string();
-    const ViewerEpisode episode =
+    ViewerEpisode episode =
         recorded_episode(model, name, recording, args->partner.empty() ? nullptr : &partner,
                          predictions, prediction_labels(args->predictions));
+    if (!args->online.empty()) episode.online = read_stream_updates(args->online);
     const std::string page =
         viewer_page(args->title.empty() ? name : args->title, scene, {episode});
     write_file_atomically(args->output, page);
     std::cout << "viewer page: " << args->output << " (" << recording.num_frames()
               << " recorded frames" << (args->partner.empty() ? "" : ", partner") << ", "
-              << predictions.size() << " prediction(s), " << scene.obstacles().size()
-              << " obstacle(s), " << (page.size() + 512) / 1024 << " KiB)\n";
+              << predictions.size() << " prediction(s), " << episode.online.size()
+              << " online update(s), " << scene.obstacles().size() << " obstacle(s), "
+              << (page.size() + 512) / 1024 << " KiB)\n";
   });
 }
 

@@ -9,6 +9,7 @@
 
 #include "reachcast/core/atomic_file.hpp"
 #include "reachcast/core/error.hpp"
+#include "reachcast/core/input.hpp"
 #include "reachcast/experiments/experiment.hpp"
 #include "reachcast/io/read_recording.hpp"
 #include "reachcast/model/kinematics.hpp"
@@ -79,6 +80,53 @@ json obstacle_json(const Obstacle& o) {
           {"length", o.length},
           {"position", {o.position.x(), o.position.y(), o.position.z()}},
           {"rotation", rotation}};
+}
+
+void check_updates(const std::vector<ViewerUpdate>& updates, const std::string& where) {
+  for (size_t u = 0; u < updates.size(); ++u) {
+    const ViewerUpdate& x = updates[u];
+    const std::string at = where + ": online update " + std::to_string(u + 1);
+    check_input(std::isfinite(x.time) && (u == 0 || x.time > updates[u - 1].time), at, ": time ",
+                x.time, " s, expected finite times increasing from update to update");
+    check_input(x.goal_positions.size() == x.goal_names.size() &&
+                    x.probabilities.size() == x.goal_names.size(),
+                at, ": ", x.goal_names.size(), " goal names, ", x.goal_positions.size(),
+                " positions and ", x.probabilities.size(), " probabilities, expected one each");
+    for (size_t g = 0; g < x.goal_names.size(); ++g) {
+      check_input(x.goal_positions[g].allFinite() && std::isfinite(x.probabilities[g]) &&
+                      x.probabilities[g] >= 0 && x.probabilities[g] <= 1,
+                  at, ": goal ", x.goal_names[g],
+                  " has a non-finite position or a probability outside [0, 1]");
+    }
+    check_input(x.most_likely >= -1 && x.most_likely < int(x.goal_names.size()), at,
+                ": most likely goal ", x.most_likely, ", expected -1 or an index below ",
+                x.goal_names.size());
+    check_input(x.remainder_palm.cols() == Index(x.remainder_time.size()) &&
+                    (x.remainder_time.empty() || x.remainder_palm.rows() == 3) &&
+                    x.remainder_palm.allFinite(),
+                at, ": the remainder has ", x.remainder_time.size(), " times and a ",
+                x.remainder_palm.rows(), " x ", x.remainder_palm.cols(),
+                " palm path, expected 3 x (times) finite positions");
+  }
+}
+
+json update_json(const ViewerUpdate& u) {
+  json goals = json::array(), time = json::array(), palm = json::array();
+  for (size_t g = 0; g < u.goal_names.size(); ++g) {
+    const Vector3& p = u.goal_positions[g];
+    goals.push_back(
+        {{"name", u.goal_names[g]},
+         {"position", {rounded(p.x(), 1e-4), rounded(p.y(), 1e-4), rounded(p.z(), 1e-4)}},
+         {"probability", rounded(u.probabilities[g], 1e-4)}});
+  }
+  for (double t : u.remainder_time) time.push_back(rounded(t, 1e-5));
+  for (Index i = 0; i < u.remainder_palm.cols(); ++i) {
+    for (int c = 0; c < 3; ++c) palm.push_back(rounded(u.remainder_palm(c, i), 1e-4));
+  }
+  return {{"time", rounded(u.time, 1e-5)},
+          {"goals", goals},
+          {"most_likely", u.most_likely},
+          {"remainder", {{"time", time}, {"palm", palm}}}};
 }
 
 /// JSON inside an HTML <script> element: every '<' escaped, so no "</script" or "<!--" occurs.
@@ -193,13 +241,77 @@ std::string viewer_page(const std::string& title,
       bodies.push_back(body_json(body));
     }
     check_input(!bodies.empty(), "view: episode ", episode.name, " has no motion");
-    data["episodes"].push_back({{"name", episode.name}, {"bodies", bodies}});
+    json e = {{"name", episode.name}, {"bodies", bodies}};
+    if (!episode.online.empty()) {
+      check_updates(episode.online, episode.name);
+      e["online"] = json::array();
+      for (const auto& u : episode.online) e["online"].push_back(update_json(u));
+    }
+    data["episodes"].push_back(e);
   }
 #ifdef REACHCAST_HAVE_VIEWER
   return detail::viewer_page_head() + script_safe(data.dump()) + detail::viewer_page_tail();
 #else
   return {};
 #endif
+}
+
+std::vector<ViewerUpdate> read_stream_updates(const std::string& path) {
+  const std::string text = read_input_file(path, "stream output (JSON lines)", InputFileLimits{});
+  std::vector<ViewerUpdate> updates;
+  size_t line_number = 0, begin = 0;
+  while (begin < text.size()) {
+    size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(begin, end - begin);
+    begin = end + 1;
+    ++line_number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string at = path + ":" + std::to_string(line_number);
+    check_json_nesting(line, at);
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::exception& e) {
+      throw InputError(at + ": not a JSON object (" + excerpt(e.what()) +
+                       "), expected the output of reachcast stream, one object per line");
+    }
+    if (j.is_object() && j.contains("error")) continue;  // a malformed input line, reported
+    try {
+      ViewerUpdate u;
+      u.time = j.at("time").get<double>();
+      const std::string best = j.at("most_likely").get<std::string>();
+      for (const auto& g : j.at("goals")) {
+        const auto& p = g.at("position");
+        u.goal_names.push_back(g.at("name").get<std::string>());
+        u.goal_positions.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(),
+                                      p.at(2).get<double>());
+        u.probabilities.push_back(g.at("probability").get<double>());
+        if (u.goal_names.back() == best) u.most_likely = int(u.goal_names.size()) - 1;
+      }
+      const auto& r = j.at("remainder");
+      if (!r.is_null()) {
+        const auto& times = r.at("times");
+        const auto& palm = r.at("palm");
+        u.remainder_palm.resize(3, Index(palm.size()));
+        for (size_t i = 0; i < palm.size(); ++i) {
+          for (int c = 0; c < 3; ++c)
+            u.remainder_palm(c, Index(i)) = palm.at(i).at(c).get<double>();
+        }
+        for (const auto& t : times) u.remainder_time.push_back(t.get<double>());
+      }
+      updates.push_back(std::move(u));
+    } catch (const json::exception& e) {
+      throw InputError(at + ": " + excerpt(e.what()) +
+                       ", expected an update of reachcast stream (time, goals, most_likely, "
+                       "remainder; docs/formats.md)");
+    }
+    check_updates({updates.back()}, at);
+    check_input(updates.size() < 2 || updates.back().time > updates[updates.size() - 2].time, at,
+                ": time ", updates.back().time, " s, expected after the previous update's ",
+                updates.size() < 2 ? 0.0 : updates[updates.size() - 2].time, " s");
+  }
+  return updates;
 }
 
 std::vector<ViewerEpisode> experiment_episodes(const HumanModel& model,

@@ -1,15 +1,23 @@
 // The viewer page: its bodies are the model's forward kinematics, the embedded JSON holds every
-// frame at the stated precision, nothing in the page refers outside it, bad input is refused.
+// frame at the stated precision and every online update of a stream, nothing in the page refers
+// outside it, bad input is refused.
 #include "reachcast/experiments/viewer_page.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "reachcast/core/error.hpp"
+#include "reachcast/features/feature_set.hpp"
 #include "reachcast/model/kinematics.hpp"
+#include "reachcast/prediction/online.hpp"
+#include "reachcast/prediction/stream.hpp"
 #include "support/data.hpp"
 
 namespace reachcast {
@@ -139,7 +147,7 @@ TEST(ViewerPage, BodiesOfPointsOnlyAreShownAlike) {
   body.points = Matrix::Random(12, 3);
   body.links = {{"upper_arm", 0, 1, 0.05}, {"forearm", 1, 2, 0.04}, {"hand", 2, 3, 0.04}};
   body.path_point = 3;
-  const auto data = page_data(viewer_page("points", Scene{}, {{"markers", {body}}}));
+  const auto data = page_data(viewer_page("points", Scene{}, {{"markers", {body}, {}}}));
   const auto& b = data["episodes"][0]["bodies"][0];
   EXPECT_EQ(b["points"].size(), 4u);
   EXPECT_EQ(b["positions"].size(), 36u);
@@ -173,9 +181,118 @@ TEST(ViewerPage, MalformedInputIsAnInputError) {
   ViewerBody not_finite = good;
   not_finite.points(0, 3) = std::numeric_limits<double>::quiet_NaN();
   for (const ViewerBody& b : {backwards, bad_link, bad_radius, bad_path, not_finite}) {
-    EXPECT_THROW(viewer_page("t", Scene{}, {{"e", {b}}}), InputError);
+    EXPECT_THROW(viewer_page("t", Scene{}, {{"e", {b}, {}}}), InputError);
   }
-  EXPECT_NO_THROW(viewer_page("t", Scene{}, {{"e", {good}}}));
+  EXPECT_NO_THROW(viewer_page("t", Scene{}, {{"e", {good}, {}}}));
+}
+
+// A folder per process and test (tests may run in parallel processes).
+fs::path temp_dir() {
+  const fs::path dir =
+      fs::temp_directory_path() / ("reachcast_viewer_test_" + std::to_string(::getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// The updates of an online predictor over the embedded pair (a smoothness cost, fast plans).
+std::vector<OnlineUpdate> streamed_updates(const HumanModel& model) {
+  std::vector<Recording> actives;
+  for (const auto& f : fs::directory_iterator(kData / "human_one")) {
+    actives.push_back(read_configuration_csv(f.path().string()));
+  }
+  const Scene scene = Scene::load((kData / "scene.json").string());
+  const FeatureSet set;
+  Vector w = Vector::Zero(set.size());
+  w[set.index("smoothness/task_length")] = 1.0;
+  OnlineModel online;
+  online.goals = candidate_goals(model, actives, &scene);
+  online.duration = fit_duration_model(model, actives);
+  online.beta = 20.0;
+  OnlineOptions options;
+  options.num_waypoints = 20;
+  options.first_iterations = options.iterations = 3;
+  const Recording a = active(), b = partner();
+  OnlinePredictor predictor(model, FeatureWeights::from_vector(set, w), &scene, online,
+                            JointLimits::load(default_limits_path()), options);
+  std::vector<OnlineUpdate> updates;
+  for (Index f = 0; f < a.num_frames(); ++f) {
+    const Configuration q = b.positions.col(f);
+    predictor.observe(a.time[size_t(f)], a.positions.col(f), &q);
+    if (predictor.update_due()) updates.push_back(predictor.update());
+  }
+  return updates;
+}
+
+TEST(ViewerPage, ReadsTheUpdatesOfAStreamAndEmbedsThem) {
+  const HumanModel model = HumanModel::load_default();
+  const std::vector<OnlineUpdate> updates = streamed_updates(model);
+  ASSERT_GT(updates.size(), 3u);
+  const fs::path file = temp_dir() / "stream.jsonl";
+  {
+    std::ofstream out(file);
+    for (size_t u = 0; u < updates.size(); ++u) {
+      out << update_json(updates[u]) << "\n";
+      if (u == 1) out << stream_error_json(7, {2, "not a number"}) << "\n\n";  // skipped
+    }
+  }
+  const std::vector<ViewerUpdate> read = read_stream_updates(file.string());
+  ASSERT_EQ(read.size(), updates.size());
+  for (size_t u = 0; u < read.size(); ++u) {
+    const OnlineUpdate& e = updates[u];
+    EXPECT_EQ(read[u].time, e.time);
+    ASSERT_EQ(read[u].goal_names.size(), e.goals.size());
+    for (size_t g = 0; g < e.goals.size(); ++g) {
+      EXPECT_EQ(read[u].goal_names[g], e.goals[g].name);
+      EXPECT_EQ(read[u].probabilities[g], e.goals[g].probability);
+      EXPECT_EQ(read[u].goal_positions[g], e.goals[g].position);
+    }
+    EXPECT_EQ(read[u].most_likely, e.most_likely);
+    const GoalForecast& best = e.goals[size_t(e.most_likely)];
+    ASSERT_EQ(read[u].remainder_palm.cols(), best.palm.cols());
+    EXPECT_EQ(read[u].remainder_palm, best.palm);
+    ASSERT_EQ(read[u].remainder_time.size(), size_t(best.remainder.num_waypoints()));
+    EXPECT_EQ(read[u].remainder_time.front(), e.time);
+  }
+  if (!viewer_available()) return;
+  ViewerEpisode episode = recorded_episode(model, "pair", active(), nullptr, {}, {});
+  episode.online = read;
+  const auto data = page_data(viewer_page("t", Scene{}, {episode}));
+  const auto& online = data["episodes"][0]["online"];
+  ASSERT_EQ(online.size(), read.size());
+  for (size_t u = 0; u < read.size(); ++u) {
+    EXPECT_NEAR(online[u]["time"].get<double>(), read[u].time, 0.5e-5 + 1e-12);
+    EXPECT_EQ(online[u]["most_likely"], read[u].most_likely);
+    for (size_t g = 0; g < read[u].goal_names.size(); ++g) {
+      EXPECT_NEAR(online[u]["goals"][g]["probability"].get<double>(), read[u].probabilities[g],
+                  0.5e-4 + 1e-12);
+    }
+    ASSERT_EQ(online[u]["remainder"]["palm"].size(), size_t(3 * read[u].remainder_palm.cols()));
+  }
+}
+
+TEST(ViewerPage, MalformedStreamOutputNamesTheLine) {
+  const fs::path file = temp_dir() / "stream.jsonl";
+  const std::string update =
+      R"({"time": 0.5, "frames": 3, "goals": [{"name": "a", "position": [1, 2, 3], )"
+      R"("probability": 1, "arrival_time": 1, "status": "ok"}], "most_likely": "a", )"
+      R"("remainder": null, "status": "ok", "latency_ms": 1})";
+  auto refuses = [&](const std::string& text, const std::string& what) {
+    std::ofstream(file) << text;
+    try {
+      read_stream_updates(file.string());
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(file.string() + ":2"));
+      EXPECT_THAT(e.what(), HasSubstr(what));
+    }
+  };
+  refuses(update + "\n{\"time\": 0.6}\n", "expected an update of reachcast stream");
+  refuses(update + "\nnot json\n", "not a JSON object");
+  refuses(update + "\n" + update + "\n", "expected after the previous update");
+  std::string bad = update;
+  bad.replace(bad.find("\"probability\": 1"), 16, "\"probability\": 2");
+  refuses(update + "\n" + bad + "\n", "probability outside [0, 1]");
 }
 
 TEST(ViewerPage, RefusesWithTheFixWhenBuiltWithoutTheViewer) {
@@ -183,7 +300,7 @@ TEST(ViewerPage, RefusesWithTheFixWhenBuiltWithoutTheViewer) {
   const HumanModel model = HumanModel::load_default();
   const ViewerBody body = model_body(model, active(), "recorded", ViewerRole::recorded);
   try {
-    viewer_page("t", Scene{}, {{"e", {body}}});
+    viewer_page("t", Scene{}, {{"e", {body}, {}}});
     FAIL() << "a page without the bundled viewer";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("scripts/install-deps.sh"));

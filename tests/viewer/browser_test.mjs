@@ -1,7 +1,8 @@
 // Opens a viewer page in headless Chromium (Debian's, driven by playwright-core) and checks it as a
 // person would see it: it loads without console errors or network requests, the canvas is not
-// blank, moving the time slider and toggling a motion change the pixels, and the page holds as
-// many frames per motion as its file has rows.
+// blank, moving the time slider and toggling a motion change the pixels, the page holds as
+// many frames per motion as its file has rows, and (online=FILE) the online updates of a stream
+// are shown each from its time.
 //   node browser_test.mjs VIEWER_DIR PAGE.html SCREENSHOT.png LABEL=FILE.csv ...
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { createRequire } from 'node:module';
@@ -87,8 +88,13 @@ try {
 
   // Frames the page holds, against the rows of each file.
   const bodies = await page.evaluate(() => window.reachcastViewer.bodies());
+  let onlineFile = null;
   for (const item of expected) {
     const [label, file] = item.split(/=(.*)/s);
+    if (label === 'online') {
+      onlineFile = file;
+      continue;
+    }
     const rows = readFileSync(file, 'utf8').split('\n').filter((l) => l.trim() !== '').length;
     const body = bodies.find((b) => b.label === label);
     check(body !== undefined && body.frames === rows,
@@ -119,6 +125,33 @@ try {
   const toggled = (await difference(page, 'shown', 'hidden')).changed;
   check(toggled > 0.002 * total, `hiding the recorded motion changed ${toggled} pixels`);
   await page.locator('input[data-label="recorded"]').click();
+
+  // Online updates: as many as the stream wrote, each shown from its time on, with a posterior
+  // and a goal ball and remainder tube that the legend hides.
+  if (onlineFile) {
+    const lines = readFileSync(onlineFile, 'utf8').split('\n').filter((l) => l.trim() !== '')
+      .map((l) => JSON.parse(l)).filter((j) => !('error' in j));
+    const at = (t) => page.evaluate((s) => {
+      window.reachcastViewer.setTime(s);
+      return window.reachcastViewer.online();
+    }, t);
+    const first = await at(0);
+    check(first !== null && first.updates === lines.length && first.update === 0,
+      `the page holds ${first ? first.updates : 'no'} online updates, the stream wrote ${lines.length}; update ${first ? first.update : '-'} shown at 0 s`);
+    const k = Math.floor(lines.length / 2);
+    const middle = await at(lines[k].time + 1e-3);
+    const sum = Object.values(middle.probabilities).reduce((a, b) => a + b, 0);
+    check(middle.update === k && middle.mostLikely === lines[k].most_likely && Math.abs(sum - 1) < 1e-3,
+      `at ${lines[k].time.toFixed(3)} s update ${middle.update} is shown, most likely ${middle.mostLikely} (stream: ${lines[k].most_likely}), probabilities sum to ${sum.toFixed(4)}`);
+    const shownGoals = await page.locator('#legend .online-goal').count();
+    check(shownGoals === lines[k].goals.length, `the legend lists ${shownGoals} goals, the update has ${lines[k].goals.length}`);
+    await snapshot(page, 'online-shown');
+    await page.locator('input[data-label="online prediction"]').click();
+    await snapshot(page, 'online-hidden');
+    const hiddenOnline = (await difference(page, 'online-shown', 'online-hidden')).changed;
+    check(hiddenOnline > 0.0005 * total, `hiding the online prediction changed ${hiddenOnline} pixels`);
+    await page.locator('input[data-label="online prediction"]').click();
+  }
 
   // The screenshot a person looks at: the last frame, every motion shown.
   await page.evaluate(() => window.reachcastViewer.setTime(0.6 * window.reachcastViewer.duration()));

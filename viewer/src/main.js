@@ -75,6 +75,7 @@ let showPaths = true;
 const episodeGroup = new Group();
 scene.add(episodeGroup);
 let grid = null;
+let online = null;
 
 function obstacleMesh(o) {
   let geometry;
@@ -211,6 +212,119 @@ class BodyView {
   }
 }
 
+// Online prediction over the episode (the updates of `reachcast stream`): a ball per candidate
+// goal, larger and more opaque the more likely it is (the most likely one dark), that goal's
+// predicted remainder as a tube from the palm, and the posterior as bars in the legend. Each
+// shows the last update at or before the slider's time.
+const kOnlineColour = '#1b1f24';  // apart from the predictions' palette
+const kGoalColour = '#9aa3ad';
+
+class OnlineView {
+  constructor(updates) {
+    this.updates = updates;
+    this.times = updates.map((u) => u.time);
+    this.index = -2;
+    this.visible = true;
+    this.group = new Group();
+    this.goals = new Map();
+    for (const u of updates) {
+      for (const g of u.goals) {
+        if (this.goals.has(g.name)) continue;
+        const mesh = new Mesh(new SphereGeometry(1, 24, 12), new MeshStandardMaterial({
+          color: kGoalColour, roughness: 0.5, transparent: true, opacity: 0.5, depthWrite: false,
+        }));
+        mesh.position.set(g.position[0], g.position[1], g.position[2]);
+        mesh.renderOrder = 3;
+        this.group.add(mesh);
+        this.goals.set(g.name, mesh);
+      }
+    }
+    this.pathMaterial = new MeshStandardMaterial({ color: kOnlineColour, roughness: 0.5 });
+    this.path = null;
+    this.panel = document.createElement('div');
+    this.panel.className = 'online';
+  }
+
+  current() {
+    return this.index >= 0 ? this.updates[this.index] : null;
+  }
+
+  setVisible(visible) {
+    this.visible = visible;
+    this.group.visible = visible;
+  }
+
+  setTime(t) {
+    const index = this.times.length > 0 && this.times[0] <= t ? frameAt(this.times, t) : -1;
+    if (index === this.index) return;
+    this.index = index;
+    const u = this.current();
+    const best = u && u.most_likely >= 0 ? u.goals[u.most_likely].name : null;
+    for (const [name, mesh] of this.goals) {
+      const g = u ? u.goals.find((x) => x.name === name) : null;
+      const p = g ? g.probability : 0;
+      const r = 0.012 + 0.04 * Math.sqrt(p);
+      mesh.scale.set(r, r, r);
+      mesh.material.opacity = 0.3 + 0.6 * p;
+      mesh.material.color.set(name === best ? kOnlineColour : kGoalColour);
+    }
+    if (this.path) {
+      this.group.remove(this.path);
+      this.path.geometry.dispose();
+      this.path = null;
+    }
+    const palm = u ? u.remainder.palm : [];
+    if (palm.length >= 6) {
+      const points = [];
+      for (let i = 0; i < palm.length; i += 3) {
+        const p = new Vector3(palm[i], palm[i + 1], palm[i + 2]);
+        if (points.length === 0 || p.distanceTo(points[points.length - 1]) > 1e-4) points.push(p);
+      }
+      if (points.length >= 2) {
+        const curve = new CatmullRomCurve3(points);
+        this.path = new Mesh(new TubeGeometry(curve, 4 * points.length, 0.006, 8, false),
+          this.pathMaterial);
+        this.group.add(this.path);
+      }
+    }
+    this.drawPanel(u, best);
+  }
+
+  drawPanel(u, best) {
+    this.panel.textContent = '';
+    const head = document.createElement('div');
+    head.className = 'online-head';
+    head.textContent = u ? `update at ${u.time.toFixed(2)} s: ${best || 'no goal'}`
+      : 'no update yet';
+    this.panel.appendChild(head);
+    for (const name of this.goals.keys()) {
+      const g = u ? u.goals.find((x) => x.name === name) : null;
+      const p = g ? g.probability : 0;
+      const row = document.createElement('div');
+      row.className = 'online-goal';
+      row.dataset.goal = name;
+      const label = document.createElement('span');
+      label.textContent = name;
+      const bar = document.createElement('span');
+      bar.className = 'bar';
+      const fill = document.createElement('span');
+      fill.style.width = `${(100 * p).toFixed(1)}%`;
+      fill.style.background = name === best ? kOnlineColour : kGoalColour;
+      bar.appendChild(fill);
+      const value = document.createElement('span');
+      value.className = 'value';
+      value.textContent = p.toFixed(2);
+      row.append(label, bar, value);
+      this.panel.appendChild(row);
+    }
+  }
+
+  dispose() {
+    for (const mesh of this.goals.values()) mesh.geometry.dispose();
+    if (this.path) this.path.geometry.dispose();
+  }
+}
+
 function pointIndex(body, name) {
   return body.points.indexOf(name);
 }
@@ -329,6 +443,14 @@ function buildLegend() {
     legend.appendChild(toggle(v.body.label, role === v.body.label ? '' : role, v.colour,
       v.body.role === 'predicted', v.visible, (on) => v.setVisible(on)));
   }
+  if (online) {
+    const section = document.createElement('div');
+    section.className = 'group';
+    section.appendChild(toggle('online prediction', '', kOnlineColour, false, online.visible,
+      (on) => online.setVisible(on)));
+    section.appendChild(online.panel);
+    legend.appendChild(section);
+  }
   const group = document.createElement('div');
   group.className = 'group';
   group.appendChild(toggle('palm paths', '', null, false, showPaths, (on) => {
@@ -375,7 +497,11 @@ function toggle(label, role, colour, ghost, checked, onChange) {
 function showEpisode(index) {
   episodeIndex = index;
   for (const v of bodies) v.dispose();
+  if (online) online.dispose();
   episodeGroup.clear();
+  const updates = data.episodes[index].online || [];
+  online = updates.length > 0 ? new OnlineView(updates) : null;
+  if (online) episodeGroup.add(online.group);
   // Predictions shown at first get the first colours of the palette, the hidden ones the rest.
   const episodeBodies = data.episodes[index].bodies;
   const predicted = episodeBodies.filter((b) => b.role === 'predicted');
@@ -389,6 +515,7 @@ function showEpisode(index) {
   });
   duration = 0;
   for (const v of bodies) duration = Math.max(duration, v.body.time[v.frames - 1]);
+  if (online) duration = Math.max(duration, online.times[online.times.length - 1]);
   slider.max = String(duration);
   buildLegend();
   resize();
@@ -405,6 +532,7 @@ function setTime(t) {
     const f = v.setTime(time);
     if (v === recorded) frame = f;
   }
+  if (online) online.setTime(time);
   clock.textContent = `${time.toFixed(2)} / ${duration.toFixed(2)} s · frame ${frame + 1}/${recorded ? recorded.frames : 0}`;
   render();
 }
@@ -473,4 +601,19 @@ window.reachcastViewer = {
   time: () => time,
   setTime,
   playing: () => playing,
+  // The online update shown (null without online updates; update -1 before the first).
+  online: () => {
+    if (!online) return null;
+    const u = online.current();
+    const probabilities = {};
+    if (u) for (const g of u.goals) probabilities[g.name] = g.probability;
+    return {
+      updates: online.updates.length,
+      update: online.index,
+      time: u ? u.time : null,
+      mostLikely: u && u.most_likely >= 0 ? u.goals[u.most_likely].name : null,
+      probabilities,
+      visible: online.visible,
+    };
+  },
 };

@@ -47,11 +47,29 @@ struct ViewerBody {
   int path_point = -1;  ///< point whose path is drawn as a line (the palm); −1: none
 };
 
+/// One update of online prediction as the page shows it (a line of `reachcast stream`): the
+/// candidate goals with their probabilities and the predicted remainder's palm path.
+struct ViewerUpdate {
+  double time = 0.0;  ///< recording time of the update (s)
+  std::vector<std::string> goal_names;
+  std::vector<Vector3> goal_positions;
+  std::vector<double> probabilities;  ///< one per goal
+  int most_likely = -1;               ///< index into the goals; −1: none
+  std::vector<double> remainder_time;
+  Matrix remainder_palm;  ///< 3 × remainder_time.size() (empty: no remainder)
+};
+
 /// A motion and what surrounds it, shown at once on a common clock.
 struct ViewerEpisode {
   std::string name;
   std::vector<ViewerBody> bodies;
+  std::vector<ViewerUpdate> online;  ///< online updates over the motion (times increasing)
 };
+
+/// The updates of a `reachcast stream` output (one JSON object per line; the error objects of
+/// malformed input lines are skipped). @throws InputError naming the file and line for a line
+/// that is not an update or an error object, or updates whose times do not increase.
+std::vector<ViewerUpdate> read_stream_updates(const std::string& path);
 
 /// The body of a configuration motion of the model: per frame the model's forward kinematics,
 /// drawn as partner_body's capsules (pelvis, torso, head, upper arm, forearm, hand); palm path.
@@ -71,8 +89,8 @@ ViewerEpisode recorded_episode(const HumanModel& model,
                                const std::vector<Recording>& predictions,
                                const std::vector<std::string>& labels);
 
-/// The page: `title`, the scene's obstacles and the episodes (a selector when more than one).
-/// Positions are written to 0.1 mm and times to 10 µs.
+/// The page: `title`, the scene's obstacles and the episodes (a selector when more than one),
+/// with their online updates if any. Positions are written to 0.1 mm and times to 10 µs.
 /// @throws InputError if the viewer was not built (viewer_available()), there is no episode, or a
 /// body is malformed (no frame, times not increasing, points not 3·P × F, a link or path point out
 /// of range, a radius not positive, a value not finite).
