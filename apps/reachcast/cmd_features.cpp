@@ -104,7 +104,8 @@ void add_demo(CLI::App& app) {
           << "viewer: not built (run scripts/install-deps.sh, then configure and build again)\n";
     } else {
       std::cout << "viewer: " << result.viewer
-                << " (recorded, ioc and min-jerk of the test motions; open it in a browser)\n";
+                << " (recorded, ioc and min-jerk of the test motions and their online "
+                   "prediction; open it in a browser)\n";
     }
   });
 }

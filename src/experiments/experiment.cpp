@@ -24,7 +24,9 @@
 #include "reachcast/learning/learn.hpp"
 #include "reachcast/model/kinematics.hpp"
 #include "reachcast/pipeline.hpp"
+#include "reachcast/prediction/online.hpp"
 #include "reachcast/prediction/registry.hpp"
+#include "reachcast/prediction/stream.hpp"
 
 namespace reachcast {
 namespace {
@@ -441,10 +443,67 @@ ExperimentResult run_demo(const std::string& data_dir,
              "; learning, predicting with ioc and the baselines, scoring (progress on stderr)");
   }
   ExperimentResult result = run_experiment(input, model, o, out_dir);
+
+  // Online prediction of each test reach, frame by frame as `reachcast stream` would see it, with
+  // the re-planning weights (learned from demonstrations cut every 0.1 s, as the remainders are
+  // planned) and an online model fitted on the training reaches: the stream's lines in
+  // OUT/online/<motion>.jsonl, also shown in the viewer.
+  const FeatureWeights weights = load_weights((fs::path(out_dir) / "weights-replan.json").string());
+  std::vector<Recording> actives;
+  for (const auto& p : input.train) actives.push_back(p.active);
+  const JointLimits limits = derive_joint_limits(actives, model);
+  OnlineOptions online_options;
+  online_options.seed = options.seed;
+  online_options.threads = options.threads;
+  const OnlineModel online =
+      fit_online_model(model, input.train, &input.scene, weights, limits, online_options);
+  fs::remove_all(fs::path(out_dir) / "online");
+  std::vector<std::vector<ViewerUpdate>> online_updates;
+  std::vector<double> latencies;
+  int right_at_half = 0;
+  OnlineOptions stream_options = online_options;
+  stream_options.threads = 1;  // the latency of one core, as the budget's
+  for (const auto& test : input.test) {
+    OnlinePredictor predictor(model, weights, &input.scene, online,
+                              limits_including(limits, test.active.positions.col(0), 0.01),
+                              stream_options);
+    const int truth = nearest_goal(online.goals, final_palm(model, test.active));
+    const double half = 0.5 * (test.active.time.back() + test.active.time.front());
+    std::string lines;
+    int at_half = -1;
+    for (Index f = 0; f < test.active.num_frames(); ++f) {
+      const Configuration partner = test.partner.positions.col(f);
+      predictor.observe(test.active.time[size_t(f)], test.active.positions.col(f), &partner);
+      if (!predictor.update_due()) continue;
+      const OnlineUpdate u = predictor.update();
+      lines += update_json(u) + "\n";
+      latencies.push_back(u.latency_seconds * 1e3);
+      if (u.time <= half) at_half = u.most_likely;
+    }
+    right_at_half += at_half == truth;
+    const std::string file =
+        (fs::path(out_dir) / "online" / (file_safe(test.name) + ".jsonl")).string();
+    write_file_atomically(file, lines);
+    online_updates.push_back(read_stream_updates(file));
+  }
+  if (announce && !latencies.empty()) {
+    std::sort(latencies.begin(), latencies.end());
+    char line[320];
+    std::snprintf(
+        line, sizeof line,
+        "online: %zu updates of the %zu test reaches, frame by frame, in %s/online/ "
+        "(one JSON line per 0.1 s, as reachcast stream); at half of each reach the most "
+        "likely goal is the reached one for %d of them; update median %.0f ms on one core",
+        latencies.size(), input.test.size(), out_dir.c_str(), right_at_half,
+        latencies[latencies.size() / 2]);
+    announce(line);
+  }
+
   if (viewer_available()) {
     const std::string page = (fs::path(out_dir) / "viewer.html").string();
-    const auto episodes = experiment_episodes(model, input, result, out_dir,
-                                              {"ioc-noreplan", "ioc-replan", "min-jerk-noreplan"});
+    auto episodes = experiment_episodes(model, input, result, out_dir,
+                                        {"ioc-noreplan", "ioc-replan", "min-jerk-noreplan"});
+    for (size_t m = 0; m < episodes.size(); ++m) episodes[m].online = online_updates[m];
     write_file_atomically(page, viewer_page("reachcast demo", input.scene, episodes));
     result.viewer = page;
   }

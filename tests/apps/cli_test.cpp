@@ -202,6 +202,22 @@ TEST(Cli, DemoLearnsPredictsAndReportsOnEmbeddedData) {
     EXPECT_THAT(r.out, HasSubstr(method));
   }
   EXPECT_TRUE(fs::exists(out / "report.md"));
+  // Online: one stream file per test motion, every line an update whose posterior sums to 1.
+  EXPECT_THAT(r.out, HasSubstr("online: "));
+  int streams = 0;
+  for (const auto& file : fs::directory_iterator(out / "online")) {
+    ++streams;
+    std::ifstream in(file.path());
+    int updates = 0;
+    for (std::string line; std::getline(in, line); ++updates) {
+      const auto j = nlohmann::json::parse(line);
+      double sum = 0;
+      for (const auto& g : j["goals"]) sum += g["probability"].get<double>();
+      EXPECT_NEAR(sum, 1.0, 1e-9) << file.path();
+    }
+    EXPECT_GT(updates, 3) << file.path();
+  }
+  EXPECT_GE(streams, 1);
   if (viewer_available()) {
     EXPECT_THAT(r.out, HasSubstr("viewer: " + (out / "viewer.html").string()));
     EXPECT_GT(fs::file_size(out / "viewer.html"), 0u);

@@ -230,8 +230,10 @@ class OnlineView {
     for (const u of updates) {
       for (const g of u.goals) {
         if (this.goals.has(g.name)) continue;
+        // Drawn over everything: a goal behind a box or an arm stays in sight.
         const mesh = new Mesh(new SphereGeometry(1, 24, 12), new MeshStandardMaterial({
           color: kGoalColour, roughness: 0.5, transparent: true, opacity: 0.5, depthWrite: false,
+          depthTest: false,
         }));
         mesh.position.set(g.position[0], g.position[1], g.position[2]);
         mesh.renderOrder = 3;

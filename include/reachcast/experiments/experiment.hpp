@@ -276,9 +276,12 @@ struct DemoOptions {
 
 /// The main job on a folder of pairs with scene.json (the embedded subset): every fourth pair is
 /// a test motion, the others train; a small generalisation experiment with every method (one
-/// run, 100 iterations, 30 per re-plan), written to `out_dir` (overwritten). `announce` receives
-/// one line saying what is about to run. With the viewer built it also writes OUT/viewer.html
-/// (recorded, ioc and min-jerk of every test motion) and names it in ExperimentResult::viewer.
+/// run, 100 iterations, 30 per re-plan), written to `out_dir` (overwritten), then online
+/// prediction of every test motion frame by frame (the re-planning weights, an online model
+/// fitted on the training pairs): OUT/online/<motion>.jsonl, the lines `reachcast stream` would
+/// write. `announce` receives one line saying what is about to run and one summing up the online
+/// part. With the viewer built it also writes OUT/viewer.html (recorded, ioc and min-jerk of every
+/// test motion, with its online updates) and names it in ExperimentResult::viewer.
 ExperimentResult run_demo(const std::string& data_dir,
                           const HumanModel& model,
                           const DemoOptions& options,
