@@ -61,10 +61,11 @@ const Fixture& fixture() {
   return f;
 }
 
-void BM_OnlineUpdate(benchmark::State& state) {
+void run_updates(benchmark::State& state, int start_iterations) {
   const Fixture& f = fixture();
   OnlineOptions options;
   options.threads = 1;
+  options.start_iterations = start_iterations;
   OnlinePredictor predictor(f.model, f.weights, &f.scene, f.online, f.training.limits, options);
   const Recording& a = f.training.pairs[0].active;
   const Recording& b = f.training.pairs[0].partner;
@@ -100,7 +101,13 @@ void BM_OnlineUpdate(benchmark::State& state) {
   }
   state.counters["goals"] = double(f.online.goals.size());
 }
+// The default options: every goal's plan from the start at the first update.
+void BM_OnlineUpdate(benchmark::State& state) { run_updates(state, 0); }
 BENCHMARK(BM_OnlineUpdate)->Unit(benchmark::kMillisecond)->Iterations(60);
+
+// OnlineOptions::start_iterations = 10: the start plans spread over the first four updates.
+void BM_OnlineUpdateSpreadStart(benchmark::State& state) { run_updates(state, 10); }
+BENCHMARK(BM_OnlineUpdateSpreadStart)->Unit(benchmark::kMillisecond)->Iterations(60);
 
 }  // namespace
 }  // namespace reachcast

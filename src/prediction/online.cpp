@@ -381,7 +381,11 @@ const OptionTable<OnlineOptions>& OnlineOptions::fields() {
     OptionTable<S> t;
     t.field("update_period", &S::update_period, "recording time between updates (s)")
         .field("num_waypoints", &S::num_waypoints, "waypoints of each plan")
-        .field("first_iterations", &S::first_iterations, "STOMP iterations of a goal's first plan")
+        .field("first_iterations", &S::first_iterations,
+               "STOMP iterations of a goal's plan from the start (its cost is C*(start -> g))")
+        .field("start_iterations", &S::start_iterations,
+               "iterations of that plan per update until it has first_iterations (0 = all at the "
+               "first update)")
         .field("iterations", &S::iterations, "STOMP iterations of a warm-started plan")
         .field("history", &S::history, "observed configurations handed to each plan")
         .field("report_probability", &S::report_probability,
@@ -408,6 +412,7 @@ void OnlineOptions::validate() const {
         "update_period > 0");
   check(num_waypoints >= 3, "num_waypoints", num_waypoints, "num_waypoints >= 3");
   check(first_iterations >= 1, "first_iterations", first_iterations, "first_iterations >= 1");
+  check(start_iterations >= 0, "start_iterations", start_iterations, "start_iterations >= 0");
   check(iterations >= 1, "iterations", iterations, "iterations >= 1");
   check(history >= 0, "history", history, "history >= 0");
   check(report_probability >= 0 && report_probability <= 1, "report_probability",
@@ -438,6 +443,15 @@ struct OnlinePredictor::Impl {
     Trajectory plan;  // the last plan, from plan_time
     double plan_time = 0.0;
     std::string status = "ok";
+    // The plan from the start, refined over the first updates until it has first_iterations:
+    // its problem as posed at the first update, and the iterations it has had.
+    std::unique_ptr<FeatureCost> start_problem_cost;
+    JointLimits start_limits;
+    Configuration start_q = Configuration::Zero();
+    Matrix start_history;
+    double start_duration = 0.0, start_time = 0.0;
+    Trajectory start_plan;
+    int start_iterations = 0;
   };
 
   GoalSetStomp stomp;
@@ -480,7 +494,8 @@ void OnlinePredictor::reset() {
   active_.clear();
   partner_.clear();
   next_update_ = 0.0;
-  impl_->states.assign(online_.goals.size(), Impl::GoalState{});
+  impl_->states.clear();
+  impl_->states.resize(online_.goals.size());
   impl_->updates = 0;
 }
 
@@ -601,20 +616,53 @@ OnlineUpdate OnlinePredictor::update(std::optional<double> remaining_override) {
       }
     }
     const FeatureCostFactory& costs = *impl_->costs;
-    const FeatureCost cost(costs.features(), costs.feature_context(plan), costs.weights(),
-                           costs.options(), std::move(forecast));
+    auto cost =
+        std::make_unique<FeatureCost>(costs.features(), costs.feature_context(plan),
+                                      costs.weights(), costs.options(), std::move(forecast));
+
+    // The plan from the start gets start_iterations more iterations per update until it has
+    // first_iterations: C*(start → g) improves over the first updates instead of all at once.
+    const int slice =
+        options_.start_iterations > 0 ? options_.start_iterations : options_.first_iterations;
+    const bool refined_start = state.started && state.start_iterations < options_.first_iterations;
+    if (refined_start) {
+      StompProblem sp;
+      sp.start = state.start_q;
+      sp.goal = goal;
+      sp.duration = state.start_duration;
+      sp.limits = &state.start_limits;
+      sp.initial = &state.start_plan;
+      sp.history = state.start_history;
+      sp.seed =
+          RandomStream(options_.seed, std::uint64_t(update_index), std::uint64_t(g), 1).next_u64();
+      sp.max_iterations = std::min(slice, options_.first_iterations - state.start_iterations);
+      try {
+        const StompResult r = impl_->stomp.plan(sp, *state.start_problem_cost);
+        state.start_iterations += *sp.max_iterations;
+        if (std::isfinite(r.cost) && r.trajectory.positions.allFinite()) {
+          state.start_cost = r.cost;
+          state.start_plan = r.trajectory;
+        }
+      } catch (const InputError&) {
+        state.start_iterations = options_.first_iterations;  // keep the cost it has
+      }
+    }
 
     // Warm start: the previous plan's rest re-timed to `remaining`, blended onto q; the first
     // plan starts from a quintic at the observed velocity to the IK solution of the goal.
     Trajectory warm;
     warm.dt = dt;
     warm.positions.resize(kNumDof, n);
-    const double rest_from = t - state.plan_time;
-    if (state.started && state.plan.duration() - rest_from > 1e-6) {
-      const double span = state.plan.duration() - rest_from;
+    // While the start plan is being refined, the plan from now continues it (so that the two
+    // costs of C*(now → g) − C*(start → g) come from one chain of iterations); then the previous
+    // update's plan.
+    const Trajectory& previous = refined_start ? state.start_plan : state.plan;
+    const double rest_from = t - (refined_start ? state.start_time : state.plan_time);
+    if (state.started && previous.duration() - rest_from > 1e-6) {
+      const double span = previous.duration() - rest_from;
       for (int i = 0; i < n; ++i) {
         warm.positions.col(i) =
-            sample_trajectory(state.plan, rest_from + span * double(i) / double(n - 1));
+            sample_trajectory(previous, rest_from + span * double(i) / double(n - 1));
       }
       const Configuration offset = q - warm.positions.col(0);
       for (int i = 0; i < n; ++i) {
@@ -642,10 +690,11 @@ OnlineUpdate OnlinePredictor::update(std::optional<double> remaining_override) {
     sp.initial = &warm;
     sp.history = plan.history;
     sp.seed = RandomStream(options_.seed, std::uint64_t(update_index), std::uint64_t(g)).next_u64();
-    sp.max_iterations = state.started ? options_.iterations : options_.first_iterations;
+    sp.max_iterations =
+        state.started ? options_.iterations : std::min(slice, options_.first_iterations);
     StompResult r;
     try {
-      r = impl_->stomp.plan(sp, cost);
+      r = impl_->stomp.plan(sp, *cost);
     } catch (const InputError&) {
       state.valid = false;
       state.status = "unreachable";
@@ -662,6 +711,14 @@ OnlineUpdate OnlinePredictor::update(std::optional<double> remaining_override) {
     if (!state.started) {
       state.started = true;
       state.start_cost = r.cost;
+      state.start_problem_cost = std::move(cost);
+      state.start_limits = limits;
+      state.start_q = q;
+      state.start_history = sp.history;
+      state.start_duration = remaining;
+      state.start_time = t;
+      state.start_plan = r.trajectory;
+      state.start_iterations = *sp.max_iterations;
       out.delta = 0.0;  // now is the start: C*(now → g) − C*(start → g) = 0 by definition
     } else {
       out.delta = r.cost - state.start_cost;

@@ -303,17 +303,54 @@ TEST(OnlinePredictor, DeterministicForASeedWhateverTheThreadCount) {
   const Index frames = std::min<Index>(shorter.num_frames(), 45);
   shorter.positions = shorter.positions.leftCols(frames).eval();  // no aliasing
   shorter.time.resize(size_t(frames));
-  OnlinePredictor one(s.model, s.weights, &s.scene, s.online, s.training.limits, s.options(1));
-  OnlinePredictor two(s.model, s.weights, &s.scene, s.online, s.training.limits, s.options(2));
-  const auto a = replay(&one, shorter, nullptr);
-  const auto b = replay(&two, shorter, nullptr);
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t k = 0; k < a.size(); ++k) {
-    for (size_t g = 0; g < a[k].goals.size(); ++g) {
-      EXPECT_EQ(a[k].goals[g].probability, b[k].goals[g].probability);
-      EXPECT_EQ(a[k].goals[g].remainder.positions, b[k].goals[g].remainder.positions);
+  for (const int start_iterations : {0, 3}) {
+    OnlineOptions o1 = s.options(1), o2 = s.options(2);
+    o1.start_iterations = o2.start_iterations = start_iterations;
+    OnlinePredictor one(s.model, s.weights, &s.scene, s.online, s.training.limits, o1);
+    OnlinePredictor two(s.model, s.weights, &s.scene, s.online, s.training.limits, o2);
+    const auto a = replay(&one, shorter, nullptr);
+    const auto b = replay(&two, shorter, nullptr);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t k = 0; k < a.size(); ++k) {
+      for (size_t g = 0; g < a[k].goals.size(); ++g) {
+        EXPECT_EQ(a[k].goals[g].probability, b[k].goals[g].probability) << start_iterations;
+        EXPECT_EQ(a[k].goals[g].remainder.positions, b[k].goals[g].remainder.positions);
+      }
     }
   }
+}
+
+// Spread start plans: the first update runs start_iterations of them, exactly as a first plan of
+// that many iterations; later updates go on refining them, so their posteriors differ.
+TEST(OnlinePredictor, SpreadStartPlansBeginAsAShorterFirstPlan) {
+  REACHCAST_REQUIRE_DATA();
+  const OnlineSetup& s = setup();
+  OnlineOptions spread = s.options(), shorter = s.options(), whole = s.options();
+  spread.start_iterations = 3;
+  shorter.first_iterations = 3;
+  OnlinePredictor a(s.model, s.weights, &s.scene, s.online, s.training.limits, spread);
+  OnlinePredictor b(s.model, s.weights, &s.scene, s.online, s.training.limits, shorter);
+  OnlinePredictor c(s.model, s.weights, &s.scene, s.online, s.training.limits, whole);
+  const auto ua = replay(&a, s.test.active, &s.test.partner);
+  const auto ub = replay(&b, s.test.active, &s.test.partner);
+  const auto uc = replay(&c, s.test.active, &s.test.partner);
+  ASSERT_GT(ua.size(), 4u);
+  for (size_t g = 0; g < ua[0].goals.size(); ++g) {
+    EXPECT_EQ(ua[0].goals[g].remainder.positions, ub[0].goals[g].remainder.positions) << g;
+    EXPECT_EQ(ua[0].goals[g].probability, ub[0].goals[g].probability);
+  }
+  bool differs_from_shorter = false, differs_from_whole = false;
+  for (size_t k = 1; k < ua.size(); ++k) {
+    double sum = 0;
+    for (size_t g = 0; g < ua[k].goals.size(); ++g) {
+      sum += ua[k].goals[g].probability;
+      differs_from_shorter |= ua[k].goals[g].delta != ub[k].goals[g].delta;
+      differs_from_whole |= ua[k].goals[g].delta != uc[k].goals[g].delta;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+  }
+  EXPECT_TRUE(differs_from_shorter);  // the start plans went on after the first update
+  EXPECT_TRUE(differs_from_whole);
 }
 
 TEST(Stream, MalformedLineGivesAnErrorObjectAndLaterLinesStillUpdate) {

@@ -108,9 +108,15 @@ double fit_beta(const std::vector<Vector>& deltas, const std::vector<int>& truth
 struct OnlineOptions {
   double update_period = 0.1;  ///< s of recording time between updates (update_due)
   int num_waypoints = 60;      ///< waypoints of each plan
-  int first_iterations = 40;   ///< STOMP iterations of a goal's first plan
-  int iterations = 10;         ///< STOMP iterations of a warm-started plan
-  int history = 7;             ///< observed configurations handed to each plan
+  /// STOMP iterations of a goal's plan from the start, whose cost is C*(start → g).
+  int first_iterations = 40;
+  /// Iterations that plan gets per update, from the first update on, until it has
+  /// first_iterations (0: all of them at the first update). 10 spreads the start plans' cost
+  /// over the first four updates, so that no update is the slowest by far, at a cost in goal
+  /// accuracy early in the reach (docs/results.md, "Online rollouts").
+  int start_iterations = 0;
+  int iterations = 10;  ///< STOMP iterations of a warm-started plan
+  int history = 7;      ///< observed configurations handed to each plan
   /// Goals whose probability is at least this get their remainder in the update (the most
   /// likely goal always does).
   double report_probability = 0.05;
