@@ -910,12 +910,20 @@ OnlineExperimentResult run_online_experiment(const std::string& train_dir,
   }
   result.seconds = since(started);
   write_file_atomically((out / "online.csv").string(), online_csv(result.rows));
-  const std::vector<std::string> data = {
+  const std::vector<OptionLine> option_lines =
+      OnlineExperimentOptions::fields().lines(options, OnlineExperimentOptions{});
+  write_file_atomically((out / "options.json").string(), options_json(option_lines) + "\n");
+  std::string changed;
+  for (const auto& line : option_lines) {
+    if (!line.is_default) changed += (changed.empty() ? "" : ", ") + line.key + " = " + line.value;
+  }
+  std::vector<std::string> data = {
       "training: " + train_dir + " (" + std::to_string(train.size()) + " pairs)",
       "test: " + test_dir + " (" + std::to_string(cases.size()) + " motions)",
       "scene: " + (scene_path.empty() ? std::string("none") : scene_path),
       "runs: " + std::to_string(options.runs) + " (ioc), seed " + std::to_string(options.seed),
       "wall time: " + detail::clock_text(result.seconds),
+      "all options: options.json" + (changed.empty() ? "" : "; not the defaults: " + changed),
   };
   const Summaries summaries = summarize_all(result, options);
   std::vector<std::string> plots;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "reachcast/features/feature_set.hpp"
 #include "reachcast/features/weights.hpp"
@@ -111,6 +112,12 @@ TEST(OnlineExperiment, WritesOneRowPerConditionWithTheDocumentedHeader) {
     EXPECT_NE(report.find("plots/" + std::string(plot) + ".svg"), std::string::npos) << plot;
   }
   EXPECT_TRUE(fs::exists(fs::path(out) / "weights.json"));
+  // Every option in options.json, the ones not at their defaults in the report.
+  std::ifstream options_file(fs::path(out) / "options.json");
+  const auto echoed = nlohmann::json::parse(options_file);
+  EXPECT_EQ(echoed["online"]["first_iterations"], 5);
+  EXPECT_EQ(echoed["runs"], 2);
+  EXPECT_NE(report.find("online.first_iterations = 5"), std::string::npos);
   fs::remove_all(root);
 }
 
