@@ -108,6 +108,7 @@ add_library(reachcast
   src/prediction/registry.cpp
   src/prediction/online.cpp
   src/prediction/stream.cpp
+  src/prediction/stream_format.cpp
   # experiments
   src/experiments/experiment.cpp
   src/experiments/runner.cpp

@@ -35,7 +35,8 @@ add_library(reachcast_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/src/features/posture.cpp
   ${PROJECT_SOURCE_DIR}/src/features/obstacle.cpp
   ${PROJECT_SOURCE_DIR}/src/features/normalization.cpp
-  ${PROJECT_SOURCE_DIR}/src/features/weights.cpp)
+  ${PROJECT_SOURCE_DIR}/src/features/weights.cpp
+  ${PROJECT_SOURCE_DIR}/src/prediction/stream_format.cpp)
 target_compile_features(reachcast_fuzz_readers PUBLIC cxx_std_20)
 target_compile_options(reachcast_fuzz_readers PRIVATE ${REACHCAST_WARNINGS}
                        PUBLIC ${REACHCAST_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
@@ -49,7 +50,7 @@ target_compile_definitions(reachcast_fuzz_readers PRIVATE
   REACHCAST_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/reachcast/models"
   REACHCAST_SHARE_FROM_BIN="${REACHCAST_SHARE_FROM_BIN}")
 
-foreach(name recording joint_centres scene weights limits)
+foreach(name recording joint_centres scene weights limits stream)
   add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
   target_compile_options(${name}_fuzzer PRIVATE ${REACHCAST_WARNINGS} -fsanitize=fuzzer)
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)

@@ -4,7 +4,7 @@
 # Builds the fuzz preset first unless --no-build. Prints the executions and crashes per harness
 # and exits non-zero if any harness crashed; crashing inputs are kept in build/fuzz/artifacts/.
 #   scripts/fuzz.sh [--no-build] [SECONDS] [HARNESS ...]   (HARNESS: recording joint_centres
-#   scene weights limits; default all)
+#   scene weights limits stream; default all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=1
@@ -12,7 +12,7 @@ if [ "${1:-}" = "--no-build" ]; then build=0; shift; fi
 seconds=${1:-30}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(recording joint_centres scene weights limits)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(recording joint_centres scene weights limits stream)
 if [ $build -eq 1 ]; then
   cmake --preset fuzz >/dev/null
   cmake --build --preset fuzz

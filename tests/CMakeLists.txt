@@ -105,6 +105,7 @@ reachcast_test(baselines/gmm_gmr_test)
 # prediction
 reachcast_test(prediction/predictor_contract_test)
 reachcast_test(prediction/online_test)
+reachcast_test(prediction/stream_format_test)
 # experiments
 reachcast_test(experiments/selection_test)
 reachcast_test(experiments/experiment_test)

@@ -13,6 +13,7 @@
 #include "reachcast/experiments/experiment.hpp"
 #include "reachcast/io/read_recording.hpp"
 #include "reachcast/model/kinematics.hpp"
+#include "reachcast/prediction/stream_format.hpp"
 
 #ifdef REACHCAST_HAVE_VIEWER
 #include "experiments/detail/viewer_bundle.hpp"
@@ -268,44 +269,22 @@ std::vector<ViewerUpdate> read_stream_updates(const std::string& path) {
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string at = path + ":" + std::to_string(line_number);
-    check_json_nesting(line, at);
-    json j;
-    try {
-      j = json::parse(line);
-    } catch (const json::exception& e) {
-      throw InputError(at + ": not a JSON object (" + excerpt(e.what()) +
-                       "), expected the output of reachcast stream, one object per line");
-    }
-    if (j.is_object() && j.contains("error")) continue;  // a malformed input line, reported
-    try {
-      ViewerUpdate u;
-      u.time = j.at("time").get<double>();
-      const std::string best = j.at("most_likely").get<std::string>();
-      for (const auto& g : j.at("goals")) {
-        const auto& p = g.at("position");
-        u.goal_names.push_back(g.at("name").get<std::string>());
-        u.goal_positions.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(),
-                                      p.at(2).get<double>());
-        u.probabilities.push_back(g.at("probability").get<double>());
-        if (u.goal_names.back() == best) u.most_likely = int(u.goal_names.size()) - 1;
+    const std::optional<OnlineUpdate> parsed = parse_update_json(line, at);
+    if (!parsed) continue;  // the error object of a malformed input line
+    ViewerUpdate u;
+    u.time = parsed->time;
+    u.most_likely = parsed->most_likely;
+    for (const auto& g : parsed->goals) {
+      u.goal_names.push_back(g.name);
+      u.goal_positions.push_back(g.position);
+      u.probabilities.push_back(g.probability);
+      if (!g.reported) continue;
+      u.remainder_palm = g.palm;
+      for (Index i = 0; i < g.remainder.num_waypoints(); ++i) {
+        u.remainder_time.push_back(parsed->time + g.remainder.dt * double(i));
       }
-      const auto& r = j.at("remainder");
-      if (!r.is_null()) {
-        const auto& times = r.at("times");
-        const auto& palm = r.at("palm");
-        u.remainder_palm.resize(3, Index(palm.size()));
-        for (size_t i = 0; i < palm.size(); ++i) {
-          for (int c = 0; c < 3; ++c)
-            u.remainder_palm(c, Index(i)) = palm.at(i).at(c).get<double>();
-        }
-        for (const auto& t : times) u.remainder_time.push_back(t.get<double>());
-      }
-      updates.push_back(std::move(u));
-    } catch (const json::exception& e) {
-      throw InputError(at + ": " + excerpt(e.what()) +
-                       ", expected an update of reachcast stream (time, goals, most_likely, "
-                       "remainder; docs/formats.md)");
     }
+    updates.push_back(std::move(u));
     check_updates({updates.back()}, at);
     check_input(updates.size() < 2 || updates.back().time > updates[updates.size() - 2].time, at,
                 ": time ", updates.back().time, " s, expected after the previous update's ",

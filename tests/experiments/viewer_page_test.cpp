@@ -292,7 +292,7 @@ TEST(ViewerPage, MalformedStreamOutputNamesTheLine) {
   refuses(update + "\n" + update + "\n", "expected after the previous update");
   std::string bad = update;
   bad.replace(bad.find("\"probability\": 1"), 16, "\"probability\": 2");
-  refuses(update + "\n" + bad + "\n", "probability outside [0, 1]");
+  refuses(update + "\n" + bad + "\n", "expected a probability in [0, 1]");
 }
 
 TEST(ViewerPage, RefusesWithTheFixWhenBuiltWithoutTheViewer) {
