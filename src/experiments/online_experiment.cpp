@@ -686,6 +686,13 @@ std::string report(const OnlineExperimentOptions& options,
 
 }  // namespace
 
+OnlineExperimentOptions OnlineExperimentOptions::original_2016() {
+  OnlineExperimentOptions o;
+  o.online = OnlineOptions::original_2016();
+  o.learn.sampler = SamplerOptions::original_2016();
+  return o;
+}
+
 const OptionTable<OnlineExperimentOptions>& OnlineExperimentOptions::fields() {
   static const OptionTable<OnlineExperimentOptions> table = [] {
     using S = OnlineExperimentOptions;

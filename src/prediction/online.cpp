@@ -375,6 +375,14 @@ Matrix quintic_to_rest(const Vector& from,
   return out;
 }
 
+OnlineOptions OnlineOptions::original_2016() {
+  OnlineOptions o;
+  const StompOptions original = StompOptions::original_2016();
+  o.stomp.seed_timing = original.seed_timing;
+  o.stomp.limits_in_sampling_metric = original.limits_in_sampling_metric;
+  return o;
+}
+
 const OptionTable<OnlineOptions>& OnlineOptions::fields() {
   static const OptionTable<OnlineOptions> table = [] {
     using S = OnlineOptions;

@@ -178,7 +178,19 @@ TEST(Options, EveryLibraryStructRoundTrips) {
   expect_round_trip(ExperimentOptions{});
   expect_round_trip(ExperimentOptions::original_2016());
   expect_round_trip(OnlineOptions{});
+  expect_round_trip(OnlineOptions::original_2016());
   expect_round_trip(OnlineExperimentOptions{});
+  expect_round_trip(OnlineExperimentOptions::original_2016());
+}
+
+TEST(Options, TheOnlineOriginalProfileChangesThePlannersChoicesOnly) {
+  std::vector<std::string> changed;
+  for (const auto& line : option_lines(OnlineExperimentOptions::original_2016())) {
+    if (!line.is_default) changed.push_back(line.key + "=" + line.value);
+  }
+  EXPECT_EQ(changed, (std::vector<std::string>{"learn.sampler.limits_in_sampling_metric=false",
+                                               "online.stomp.limits_in_sampling_metric=false",
+                                               "online.stomp.seed_timing=uniform"}));
 }
 
 TEST(Options, OnlineKeysReachThePlansButNotWhatThePredictorSets) {

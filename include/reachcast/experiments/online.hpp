@@ -45,6 +45,9 @@ struct OnlineExperimentOptions {
   OnlineOptions online;
   std::function<void(const std::string&)> progress;
 
+  /// The 2016 code's planner and sampler where ours differ (OnlineOptions and
+  /// SamplerOptions::original_2016()).
+  static OnlineExperimentOptions original_2016();
   /// The fields for --set (`reachcast options experiment-online`); online.seed and
   /// online.threads are set per row.
   static const OptionTable<OnlineExperimentOptions>& fields();

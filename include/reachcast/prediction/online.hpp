@@ -136,6 +136,9 @@ struct OnlineOptions {
     return o;
   }();
 
+  /// The 2016 code's planner choices where ours differ (StompOptions::original_2016()'s seed
+  /// timing and limit metric; the 2016 code had no online predictor).
+  static OnlineOptions original_2016();
   /// The fields for --set (`reachcast options stream`); stomp.num_waypoints,
   /// stomp.max_iterations and stomp.num_threads are set by num_waypoints, the iteration counts
   /// and threads.
