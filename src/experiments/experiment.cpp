@@ -471,20 +471,16 @@ ExperimentResult run_demo(const std::string& data_dir,
     const double half = 0.5 * (test.active.time.back() + test.active.time.front());
     std::string lines;
     int at_half = -1;
-    for (Index f = 0; f < test.active.num_frames(); ++f) {
-      const Configuration partner = test.partner.positions.col(f);
-      predictor.observe(test.active.time[size_t(f)], test.active.positions.col(f), &partner);
-      if (!predictor.update_due()) continue;
-      const OnlineUpdate u = predictor.update();
+    online_updates.emplace_back();
+    for (const OnlineUpdate& u : replay_recording(&predictor, test.active, &test.partner)) {
       lines += update_json(u) + "\n";
       latencies.push_back(u.latency_seconds * 1e3);
       if (u.time <= half) at_half = u.most_likely;
+      online_updates.back().push_back(viewer_update(u));
     }
     right_at_half += at_half == truth;
-    const std::string file =
-        (fs::path(out_dir) / "online" / (file_safe(test.name) + ".jsonl")).string();
-    write_file_atomically(file, lines);
-    online_updates.push_back(read_stream_updates(file));
+    write_file_atomically(
+        (fs::path(out_dir) / "online" / (file_safe(test.name) + ".jsonl")).string(), lines);
   }
   if (announce && !latencies.empty()) {
     std::sort(latencies.begin(), latencies.end());

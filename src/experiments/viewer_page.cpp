@@ -257,6 +257,25 @@ std::string viewer_page(const std::string& title,
 #endif
 }
 
+ViewerUpdate viewer_update(const OnlineUpdate& update) {
+  ViewerUpdate u;
+  u.time = update.time;
+  u.most_likely = update.most_likely;
+  for (const auto& g : update.goals) {
+    u.goal_names.push_back(g.name);
+    u.goal_positions.push_back(g.position);
+    u.probabilities.push_back(g.probability);
+  }
+  if (update.most_likely >= 0 && update.goals[size_t(update.most_likely)].reported) {
+    const GoalForecast& g = update.goals[size_t(update.most_likely)];
+    u.remainder_palm = g.palm;
+    for (Index i = 0; i < g.remainder.num_waypoints(); ++i) {
+      u.remainder_time.push_back(update.time + g.remainder.dt * double(i));
+    }
+  }
+  return u;
+}
+
 std::vector<ViewerUpdate> read_stream_updates(const std::string& path) {
   const std::string text = read_input_file(path, "stream output (JSON lines)", InputFileLimits{});
   std::vector<ViewerUpdate> updates;
@@ -271,21 +290,7 @@ std::vector<ViewerUpdate> read_stream_updates(const std::string& path) {
     const std::string at = path + ":" + std::to_string(line_number);
     const std::optional<OnlineUpdate> parsed = parse_update_json(line, at);
     if (!parsed) continue;  // the error object of a malformed input line
-    ViewerUpdate u;
-    u.time = parsed->time;
-    u.most_likely = parsed->most_likely;
-    for (const auto& g : parsed->goals) {
-      u.goal_names.push_back(g.name);
-      u.goal_positions.push_back(g.position);
-      u.probabilities.push_back(g.probability);
-      if (!g.reported) continue;
-      u.remainder_palm = g.palm;
-      for (Index i = 0; i < g.remainder.num_waypoints(); ++i) {
-        u.remainder_time.push_back(parsed->time + g.remainder.dt * double(i));
-      }
-    }
-    updates.push_back(std::move(u));
-    check_updates({updates.back()}, at);
+    updates.push_back(viewer_update(*parsed));
     check_input(updates.size() < 2 || updates.back().time > updates[updates.size() - 2].time, at,
                 ": time ", updates.back().time, " s, expected after the previous update's ",
                 updates.size() < 2 ? 0.0 : updates[updates.size() - 2].time, " s");

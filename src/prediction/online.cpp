@@ -766,6 +766,22 @@ OnlineUpdate OnlinePredictor::update(std::optional<double> remaining_override) {
   return u;
 }
 
+std::vector<OnlineUpdate> replay_recording(OnlinePredictor* predictor,
+                                           const Recording& active,
+                                           const Recording* partner) {
+  check_input(!partner || partner->num_frames() == active.num_frames(),
+              "online replay: ", partner ? partner->path : std::string(), " has ",
+              partner ? partner->num_frames() : 0, " frames, ", active.path, " has ",
+              active.num_frames(), "; expected the partner's recording of the same window");
+  std::vector<OnlineUpdate> updates;
+  for (Index f = 0; f < active.num_frames(); ++f) {
+    const Configuration q = partner ? Configuration(partner->positions.col(f)) : Configuration();
+    predictor->observe(active.time[size_t(f)], active.positions.col(f), partner ? &q : nullptr);
+    if (predictor->update_due()) updates.push_back(predictor->update());
+  }
+  return updates;
+}
+
 OnlineModel fit_online_model(const HumanModel& model,
                              const std::vector<LoadedPair>& training,
                              const Scene* scene,
@@ -788,14 +804,10 @@ OnlineModel fit_online_model(const HumanModel& model,
     OnlinePredictor predictor(model, weights, scene, online, limits, o);
     const Recording& a = training[size_t(m)].active;
     const Recording& b = training[size_t(m)].partner;
-    const bool partner = b.num_frames() == a.num_frames();
     truth[size_t(m)] = nearest_goal(online.goals, final_palm(model, a));
-    for (Index f = 0; f < a.num_frames(); ++f) {
-      const Configuration pq = partner ? Configuration(b.positions.col(f)) : Configuration();
-      predictor.observe(a.time[size_t(f)], a.positions.col(f), partner ? &pq : nullptr);
-      if (!predictor.update_due()) continue;
-      const OnlineUpdate u = predictor.update();
-      if (f == 0) continue;  // the start: every delta is 0
+    for (const OnlineUpdate& u :
+         replay_recording(&predictor, a, b.num_frames() == a.num_frames() ? &b : nullptr)) {
+      if (u.frames == 1) continue;  // the start: every delta is 0
       Vector d(Index(u.goals.size()));
       for (size_t g = 0; g < u.goals.size(); ++g) d[Index(g)] = u.goals[g].delta;
       deltas[size_t(m)].push_back(d);

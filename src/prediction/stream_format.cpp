@@ -138,6 +138,8 @@ std::optional<OnlineUpdate> parse_update_json(const std::string& line, const std
     u.frames = j.at("frames").get<int>();
     u.status = j.at("status").get<std::string>();
     u.latency_seconds = j.at("latency_ms").get<double>() * 1e-3;
+    check_input(std::isfinite(u.time) && std::isfinite(u.latency_seconds), source,
+                ": time or latency out of range, expected finite numbers");
     const std::string best = j.at("most_likely").get<std::string>();
     for (const auto& g : j.at("goals")) {
       GoalForecast f;
@@ -151,6 +153,8 @@ std::optional<OnlineUpdate> parse_update_json(const std::string& line, const std
       f.status = g.at("status").get<std::string>();
       check_input(f.probability >= 0 && f.probability <= 1, source, ": goal ", excerpt(f.name),
                   ": probability ", f.probability, ", expected a probability in [0, 1]");
+      check_input(f.position.allFinite() && std::isfinite(f.arrival_time), source, ": goal ",
+                  excerpt(f.name), ": a position or arrival time out of range, expected finite");
       if (f.name == best && u.most_likely < 0) u.most_likely = int(u.goals.size());
       u.goals.push_back(std::move(f));
     }
@@ -188,6 +192,9 @@ std::optional<OnlineUpdate> parse_update_json(const std::string& line, const std
           g.remainder.positions(d, Index(i)) = configurations[i][size_t(d)].get<double>();
         }
       }
+      check_input(
+          g.remainder.positions.allFinite() && g.palm.allFinite() && std::isfinite(g.remainder.dt),
+          source, ": the remainder has a value out of range, expected finite numbers");
     }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source + ": " + excerpt(e.what()) +

@@ -215,13 +215,7 @@ std::vector<OnlineUpdate> streamed_updates(const HumanModel& model) {
   const Recording a = active(), b = partner();
   OnlinePredictor predictor(model, FeatureWeights::from_vector(set, w), &scene, online,
                             JointLimits::load(default_limits_path()), options);
-  std::vector<OnlineUpdate> updates;
-  for (Index f = 0; f < a.num_frames(); ++f) {
-    const Configuration q = b.positions.col(f);
-    predictor.observe(a.time[size_t(f)], a.positions.col(f), &q);
-    if (predictor.update_due()) updates.push_back(predictor.update());
-  }
-  return updates;
+  return replay_recording(&predictor, a, &b);
 }
 
 TEST(ViewerPage, ReadsTheUpdatesOfAStreamAndEmbedsThem) {

@@ -72,16 +72,6 @@ const OnlineSetup& setup() {
 }
 
 /// Replays a recording (and its partner) at the update period; the updates in order.
-std::vector<OnlineUpdate> replay(OnlinePredictor* p, const Recording& a, const Recording* b) {
-  std::vector<OnlineUpdate> updates;
-  for (Index f = 0; f < a.num_frames(); ++f) {
-    const Configuration q = b ? Configuration(b->positions.col(f)) : Configuration::Zero();
-    p->observe(a.time[size_t(f)], a.positions.col(f), b ? &q : nullptr);
-    if (p->update_due()) updates.push_back(p->update());
-  }
-  return updates;
-}
-
 TEST(GoalPosterior, SumsToOneAndIsNeverNaN) {
   RandomStream rng(3);
   for (int trial = 0; trial < 200; ++trial) {
@@ -270,7 +260,7 @@ TEST(OnlinePredictor, FinishedReachMakesItsGoalTheMostLikely) {
   REACHCAST_REQUIRE_DATA();
   const OnlineSetup& s = setup();
   OnlinePredictor p(s.model, s.weights, &s.scene, s.online, s.training.limits, s.options());
-  const std::vector<OnlineUpdate> updates = replay(&p, s.test.active, &s.test.partner);
+  const std::vector<OnlineUpdate> updates = replay_recording(&p, s.test.active, &s.test.partner);
   const int truth = nearest_goal(s.online.goals, final_palm(s.model, s.test.active));
   ASSERT_FALSE(updates.empty());
   const OnlineUpdate& last = updates.back();
@@ -308,8 +298,8 @@ TEST(OnlinePredictor, DeterministicForASeedWhateverTheThreadCount) {
     o1.start_iterations = o2.start_iterations = start_iterations;
     OnlinePredictor one(s.model, s.weights, &s.scene, s.online, s.training.limits, o1);
     OnlinePredictor two(s.model, s.weights, &s.scene, s.online, s.training.limits, o2);
-    const auto a = replay(&one, shorter, nullptr);
-    const auto b = replay(&two, shorter, nullptr);
+    const auto a = replay_recording(&one, shorter, nullptr);
+    const auto b = replay_recording(&two, shorter, nullptr);
     ASSERT_EQ(a.size(), b.size());
     for (size_t k = 0; k < a.size(); ++k) {
       for (size_t g = 0; g < a[k].goals.size(); ++g) {
@@ -331,9 +321,9 @@ TEST(OnlinePredictor, SpreadStartPlansBeginAsAShorterFirstPlan) {
   OnlinePredictor a(s.model, s.weights, &s.scene, s.online, s.training.limits, spread);
   OnlinePredictor b(s.model, s.weights, &s.scene, s.online, s.training.limits, shorter);
   OnlinePredictor c(s.model, s.weights, &s.scene, s.online, s.training.limits, whole);
-  const auto ua = replay(&a, s.test.active, &s.test.partner);
-  const auto ub = replay(&b, s.test.active, &s.test.partner);
-  const auto uc = replay(&c, s.test.active, &s.test.partner);
+  const auto ua = replay_recording(&a, s.test.active, &s.test.partner);
+  const auto ub = replay_recording(&b, s.test.active, &s.test.partner);
+  const auto uc = replay_recording(&c, s.test.active, &s.test.partner);
   ASSERT_GT(ua.size(), 4u);
   for (size_t g = 0; g < ua[0].goals.size(); ++g) {
     EXPECT_EQ(ua[0].goals[g].remainder.positions, ub[0].goals[g].remainder.positions) << g;

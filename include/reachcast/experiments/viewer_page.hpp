@@ -14,6 +14,7 @@
 #include "reachcast/experiments/experiment.hpp"
 #include "reachcast/io/recording.hpp"
 #include "reachcast/model/human_model.hpp"
+#include "reachcast/prediction/online.hpp"
 #include "reachcast/scene/scene.hpp"
 
 namespace reachcast {
@@ -65,6 +66,10 @@ struct ViewerEpisode {
   std::vector<ViewerBody> bodies;
   std::vector<ViewerUpdate> online;  ///< online updates over the motion (times increasing)
 };
+
+/// The update as the page shows it: every goal with its probability, the reported remainder of
+/// the most likely one.
+ViewerUpdate viewer_update(const OnlineUpdate& update);
 
 /// The updates of a `reachcast stream` output (one JSON object per line; the error objects of
 /// malformed input lines are skipped). @throws InputError naming the file and line for a line

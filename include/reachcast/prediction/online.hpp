@@ -216,6 +216,13 @@ class OnlinePredictor {
   double next_update_ = 0.0;
 };
 
+/// Feeds every frame of `active` (with the partner's frame, if given) to `predictor` in order and
+/// returns the update of every frame at which one was due, as a stream of the recording would.
+/// @throws InputError if the partner has another number of frames.
+std::vector<OnlineUpdate> replay_recording(OnlinePredictor* predictor,
+                                           const Recording& active,
+                                           const Recording* partner = nullptr);
+
 /// Computes the online model of a set of training pairs: the candidate goals (candidate_goals),
 /// the duration model (fit_duration_model) and β fitted (fit_beta) on the goal costs of every
 /// update of every training reach replayed through an OnlinePredictor with `options`.
