@@ -26,7 +26,7 @@
 #include "reachcast/pipeline.hpp"
 #include "reachcast/prediction/online.hpp"
 #include "reachcast/prediction/registry.hpp"
-#include "reachcast/prediction/stream.hpp"
+#include "reachcast/prediction/stream_format.hpp"
 
 namespace reachcast {
 namespace {
@@ -449,9 +449,8 @@ ExperimentResult run_demo(const std::string& data_dir,
   // planned) and an online model fitted on the training reaches: the stream's lines in
   // OUT/online/<motion>.jsonl, also shown in the viewer.
   const FeatureWeights weights = load_weights((fs::path(out_dir) / "weights-replan.json").string());
-  std::vector<Recording> actives;
-  for (const auto& p : input.train) actives.push_back(p.active);
-  const JointLimits limits = derive_joint_limits(actives, model);
+  const JointLimits limits =
+      resolve_limits("", &weights);  // the limits the weights were learned in
   OnlineOptions online_options;
   online_options.seed = options.seed;
   online_options.threads = options.threads;
