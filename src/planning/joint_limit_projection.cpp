@@ -12,6 +12,10 @@ namespace {
 
 enum : int { kFree = 0, kAtLower = 1, kAtUpper = 2, kFixed = 3 };
 
+// Held variables up to which the dense dual phase runs (its step solves an h × h system); more
+// go to the band path.
+constexpr int kMaxDenseHeld = 24;
+
 // g = A (x − t).
 void gradient(const BandMatrix& a, const double* x, const double* t, double* diff, double* g) {
   const int n = a.size();
@@ -85,9 +89,111 @@ void BoxQpWorkspace::reserve(int size, int bandwidth) {
     difference.resize(size);
     state.resize(size);
     free_index.resize(size);
+    held.resize(size);
+    multipliers.resize(size);
+  }
+  if (held_system.size() < kMaxDenseHeld * kMaxDenseHeld) {
+    held_system.resize(kMaxDenseHeld * kMaxDenseHeld);
   }
   if (reduced.cols() < size || reduced.rows() != bandwidth + 1) reduced.resize(bandwidth + 1, size);
 }
+
+namespace {
+
+// The dual phase of solve_box_qp on the held variables, with G = A⁻¹ dense: with the held set H
+// at its bounds b_H, the minimiser over the free variables is x = t + G_{:,H} λ with
+// G_HH λ = b_H − t_H, and A (x − t) = E_H λ, so λ are the held variables' multipliers (the
+// gradient is 0 on the free ones). Each step is an h × h Cholesky and an O(n h) update, with no
+// band solve. The same rules as the band path: release the most negative multiplier, else hold
+// the most violated free variable. Returns false, leaving x and state to be reset, if it
+// cannot finish: more than kMaxDenseHeld held, G_HH not positive definite (rounding), or
+// `cap` steps.
+bool dense_dual(const Matrix& inverse,
+                const double* t,
+                const double* lower,
+                const double* upper,
+                double* x,
+                int* state,
+                BoxQpWorkspace* ws,
+                int cap,
+                double multiplier_tol,
+                BoxQpResult* result) {
+  const int n = int(inverse.rows());
+  int* held = ws->held.data();
+  double* lambda = ws->multipliers.data();
+  double* system = ws->held_system.data();
+  int h = 0;
+  for (int i = 0; i < n; ++i) state[i] = kFree, x[i] = t[i];
+  ++result->iterations;  // every variable free: x = t, no solve
+  auto solve_held = [&]() {
+    if (++result->iterations > cap || h > kMaxDenseHeld) return false;
+    // Cholesky of G_HH (row-major h × h, lower triangle) and the solve for λ.
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c <= r; ++c) {
+        double v = inverse(held[r], held[c]);
+        for (int k = 0; k < c; ++k) v -= system[r * h + k] * system[c * h + k];
+        if (r == c) {
+          if (!(v > 0.0)) return false;
+          system[r * h + r] = std::sqrt(v);
+        } else {
+          system[r * h + c] = v / system[c * h + c];
+        }
+      }
+    }
+    for (int r = 0; r < h; ++r) {
+      const int i = held[r];
+      double v = (state[i] == kAtLower ? lower[i] : upper[i]) - t[i];
+      for (int k = 0; k < r; ++k) v -= system[r * h + k] * lambda[k];
+      lambda[r] = v / system[r * h + r];
+    }
+    for (int r = h - 1; r >= 0; --r) {
+      double v = lambda[r];
+      for (int k = r + 1; k < h; ++k) v -= system[k * h + r] * lambda[k];
+      lambda[r] = v / system[r * h + r];
+    }
+    for (int i = 0; i < n; ++i) x[i] = t[i];
+    for (int r = 0; r < h; ++r) {
+      const double* column = inverse.col(held[r]).data();
+      const double l = lambda[r];
+      for (int i = 0; i < n; ++i) x[i] += l * column[i];
+    }
+    for (int r = 0; r < h; ++r) {
+      const int i = held[r];
+      x[i] = state[i] == kAtLower ? lower[i] : upper[i];
+    }
+    return true;
+  };
+  while (true) {
+    double worst = -multiplier_tol;
+    int release = -1;
+    for (int r = 0; r < h; ++r) {
+      const double mu = state[held[r]] == kAtLower ? lambda[r] : -lambda[r];
+      if (mu < worst) worst = mu, release = r;
+    }
+    if (release >= 0) {
+      state[held[release]] = kFree;
+      for (int r = release; r + 1 < h; ++r) held[r] = held[r + 1];
+      --h;
+      if (!solve_held()) return false;
+      continue;
+    }
+    double violation = 0.0;
+    int hold = -1;
+    for (int i = 0; i < n; ++i) {
+      if (state[i] != kFree) continue;
+      const double v = std::max(lower[i] - x[i], x[i] - upper[i]);
+      if (v > violation) violation = v, hold = i;
+    }
+    if (hold < 0) break;
+    state[hold] = x[hold] < lower[hold] ? kAtLower : kAtUpper;
+    held[h++] = hold;
+    if (!solve_held()) return false;
+  }
+  result->num_active = h;
+  return true;
+}
+
+}  // namespace
 
 BoxQpResult solve_box_qp(const BandMatrix& a,
                          const Eigen::Ref<const Vector>& target,
@@ -96,7 +202,8 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
                          Eigen::Ref<Vector> x,
                          BoxQpWorkspace* ws,
                          int max_iterations,
-                         const Matrix* factor) {
+                         const Matrix* factor,
+                         const Matrix* inverse) {
   const int n = a.size(), b = a.bandwidth;
   check_argument(target.size() == n && lower.size() == n && upper.size() == n && x.size() == n,
                  "solve_box_qp(): vectors must have the metric's size ", n);
@@ -143,6 +250,16 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
     shift = std::max(shift, std::abs(x[i] - t[i]));
   }
   const double multiplier_tol = 1e-11 * a_max * std::max(shift, 1e-300);
+  const int dual_cap = std::min(max_iterations, 2 * n + 10);
+
+  if (inverse != nullptr && !any_fixed && finite && inverse->rows() == n && inverse->cols() == n) {
+    BoxQpResult dense;
+    if (dense_dual(*inverse, t, lower.data(), upper.data(), x.data(), state, ws, dual_cap,
+                   multiplier_tol, &dense)) {
+      return dense;
+    }
+    result.iterations = dense.iterations;  // the band path below starts over
+  }
 
   // Newton step on the free variables with the others held: A_FF p_F = −g_F. Returns the number
   // of free variables (p in ws->step, compact), or −1 if A_FF is not positive definite.
@@ -197,13 +314,13 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
   for (int i = 0; i < n; ++i) {
     if (state[i] != kFixed) state[i] = kFree, x[i] = t[i];
   }
-  const int dual_cap = std::min(max_iterations, 2 * n + 10);
+  const int band_cap = std::min(max_iterations, result.iterations + dual_cap);
   bool solved = false;
   // With every variable free at x = target the gradient is 0, so the first step is 0 and holds
   // nothing: take its factor from `factor` and go on to the first hold.
   bool first_step_known = factor != nullptr && !any_fixed && finite && factor->cols() == n &&
-                          factor->rows() == b + 1 && dual_cap > 0;
-  while (result.iterations < dual_cap) {
+                          factor->rows() == b + 1 && band_cap > result.iterations;
+  while (result.iterations < band_cap) {
     if (first_step_known) {
       first_step_known = false;
       ++result.iterations;
@@ -311,6 +428,15 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
   return result;
 }
 
+Matrix box_qp_inverse(const BandMatrix& a) {
+  const Matrix factor = full_band_factor(a);
+  if (factor.size() == 0) return Matrix();
+  const int n = a.size();
+  Matrix inverse = Matrix::Identity(n, n);
+  for (int c = 0; c < n; ++c) band_cholesky_solve(factor, inverse.col(c).data());
+  return inverse;
+}
+
 Matrix full_band_factor(const BandMatrix& a) {
   const int n = a.size(), b = a.bandwidth;
   Matrix factor(b + 1, n);
@@ -355,6 +481,7 @@ JointLimitProjection::JointLimitProjection(BandMatrix metric, JointLimitProjecti
   check_argument(metric_.size() > 0, "JointLimitProjection: empty metric");
   options_.validate();
   factor_ = full_band_factor(metric_);
+  inverse_ = box_qp_inverse(metric_);
 }
 
 bool JointLimitProjection::within_limits(const Eigen::Ref<const Matrix>& positions,
@@ -388,9 +515,9 @@ JointLimitResult JointLimitProjection::project(Eigen::Ref<Matrix> positions,
     for (int i = 0; i < n; ++i) ws->target[i] = positions(d, i + 1);
     ws->lower.setConstant(lo);
     ws->upper.setConstant(hi);
-    const BoxQpResult qp =
-        solve_box_qp(metric_, ws->target, ws->lower, ws->upper, ws->solution, &ws->qp,
-                     options_.max_iterations, factor_.size() > 0 ? &factor_ : nullptr);
+    const BoxQpResult qp = solve_box_qp(
+        metric_, ws->target, ws->lower, ws->upper, ws->solution, &ws->qp, options_.max_iterations,
+        factor_.size() > 0 ? &factor_ : nullptr, inverse_.size() > 0 ? &inverse_ : nullptr);
     result.iterations += qp.iterations;
     if (qp.status == BoxQpStatus::infeasible || qp.status == BoxQpStatus::not_positive_definite) {
       result.status = JointLimitStatus::infeasible;

@@ -121,6 +121,45 @@ TEST(BoxQp, PrecomputedFirstFactorGivesTheSameSolution) {
   EXPECT_GT(used, kNumTrials / 2);  // most instances took the shortcut
 }
 
+// The dual phase on the held variables with the dense inverse: a KKT point, the band path's
+// minimiser to rounding and its active set, on instances holding from one variable to more than
+// the dense phase takes (which then gives way to the band path).
+TEST(BoxQp, DenseInverseGivesTheBandPathsSolution) {
+  RandomStream rng(57);
+  BoxQpWorkspace ws, ws_dense;
+  int dense = 0, many_held = 0;
+  for (int trial = 0; trial < kNumTrials; ++trial) {
+    Instance p = random_instance(rng);
+    if (trial % 10 == 9) {  // a fast oscillation: the optimum holds many variables
+      const int n = int(p.target.size());
+      for (int i = 0; i < n; ++i) p.target[i] = 3.0 * std::sin(0.9 * i);
+    }
+    const Matrix factor = full_band_factor(p.a), inverse = box_qp_inverse(p.a);
+    ASSERT_EQ(inverse.rows(), p.a.size());
+    const double scale = p.a.dense().cwiseAbs().maxCoeff();
+    EXPECT_LT(
+        (p.a.dense() * inverse - Matrix::Identity(p.a.size(), p.a.size())).cwiseAbs().maxCoeff(),
+        1e-6);
+    Vector x(p.target.size()), y(p.target.size());
+    const BoxQpResult r = solve_box_qp(p.a, p.target, p.lower, p.upper, x, &ws, 0, &factor);
+    const BoxQpResult q =
+        solve_box_qp(p.a, p.target, p.lower, p.upper, y, &ws_dense, 0, &factor, &inverse);
+    ASSERT_EQ(q.status, BoxQpStatus::optimal) << "trial " << trial;
+    const Kkt c = kkt(p, y);
+    EXPECT_LE(c.infeasibility, 0.0) << "trial " << trial;
+    EXPECT_LT(c.stationarity, 1e-9 * scale) << "trial " << trial;
+    EXPECT_LT(c.wrong_sign, 1e-9 * scale) << "trial " << trial;
+    EXPECT_EQ(r.num_active, q.num_active) << "trial " << trial;
+    EXPECT_LT((x - y).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + p.target.cwiseAbs().maxCoeff()))
+        << "trial " << trial;
+    const bool none_fixed = (p.lower.array() < p.upper.array()).all();
+    dense += none_fixed && r.num_active > 0 && r.num_active <= 24;
+    many_held += none_fixed && r.num_active > 24;
+  }
+  EXPECT_GT(dense, kNumTrials / 3);  // the instances exercise the dense phase ...
+  EXPECT_GT(many_held, 5);           // ... and its hand-over to the band path
+}
+
 TEST(BoxQp, FeasibleTargetIsReturnedUnchanged) {
   const BandMatrix a = finite_difference_precision(50, SmoothnessOrder::acceleration);
   Vector t = Vector::LinSpaced(50, -0.5, 0.5), x(50);

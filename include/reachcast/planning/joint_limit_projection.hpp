@@ -34,13 +34,15 @@ struct BoxQpWorkspace {
   Vector gradient, step, difference;
   std::vector<int> state;  // 0 free, 1 at lower, 2 at upper, 3 fixed (lower == upper)
   std::vector<int> free_index;
-  Matrix reduced;  // band of A restricted to the free variables
+  Matrix reduced;                                // band of A restricted to the free variables
+  std::vector<int> held;                         // the dense dual phase's held variables
+  std::vector<double> multipliers, held_system;  // their multipliers and the factor of G_HH
 };
 
 /// Result of solve_box_qp.
 struct BoxQpResult {
   BoxQpStatus status = BoxQpStatus::optimal;
-  int iterations = 0;  ///< band factorisations
+  int iterations = 0;  ///< factorisations (band, or of the held variables' system)
   int num_active = 0;  ///< variables at a bound at the solution
 };
 
@@ -51,6 +53,11 @@ struct BoxQpResult {
 /// @param max_iterations cap on factorisations (0 = 10·n + 20).
 /// @param factor optional: full_band_factor(a). The first factorisation, with every variable free
 /// (when none is fixed), is then copied from it instead of computed; the results are the same.
+/// @param inverse optional: box_qp_inverse(a). When no variable is fixed, the dual phase then
+/// works on the held variables alone: with G = A⁻¹, holding H gives x = t + G_{:,H} λ with
+/// G_HH λ = b_H − t_H and multipliers λ, a small system per step instead of band solves. It takes
+/// the same steps as the band path, so the solution is the same up to rounding; when more than
+/// 24 variables are held, it gives way to the band path.
 BoxQpResult solve_box_qp(const BandMatrix& a,
                          const Eigen::Ref<const Vector>& target,
                          const Eigen::Ref<const Vector>& lower,
@@ -58,7 +65,11 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
                          Eigen::Ref<Vector> x,
                          BoxQpWorkspace* workspace,
                          int max_iterations = 0,
-                         const Matrix* factor = nullptr);
+                         const Matrix* factor = nullptr,
+                         const Matrix* inverse = nullptr);
+
+/// The dense inverse of `a` (n × n), for solve_box_qp; empty if `a` is not positive definite.
+Matrix box_qp_inverse(const BandMatrix& a);
 
 /// The band Cholesky factor of `a` as solve_box_qp computes it with every variable free
 /// ((bandwidth + 1) × n, zero past the end); empty if `a` is not positive definite.
@@ -127,7 +138,8 @@ class JointLimitProjection {
 
  private:
   BandMatrix metric_;
-  Matrix factor_;  // full_band_factor(metric_): every QP's first factorisation
+  Matrix factor_;   // full_band_factor(metric_): every QP's first factorisation
+  Matrix inverse_;  // box_qp_inverse(metric_): the QPs' dual phase on the held variables
   JointLimitProjectionOptions options_;
 };
 
