@@ -105,7 +105,7 @@ double arm_clearance(const HumanModel& /*model*/,
       if (skip >= 0 && col.scene_index == skip) continue;
       const double reach = radius + col.bound + threshold;
       if ((centre - col.centre).squaredNorm() >= reach * reach) continue;
-      const double sd = col.signed_distance(centre);
+      const double sd = col.signed_distance_within(centre, threshold + radius);
       if (sd - radius >= threshold) continue;
       ws.active.push_back(c);
       ws.active_distance.push_back(sd);
@@ -135,8 +135,11 @@ double arm_clearance(const HumanModel& /*model*/,
       for (std::size_t a = 0; a < num_active; ++a) {
         const double lower = ws.active_distance[a] - offset;
         if (lower >= threshold || lower >= clearance) break;  // so are the farther ones
+        // A distance certainly not below min(threshold, clearance) changes nothing listed.
+        const double bound = std::min(threshold, clearance) + sphere.radius;
         clearance = std::min(
-            clearance, colliders[ws.active[a]].signed_distance(sphere.centre) - sphere.radius);
+            clearance,
+            colliders[ws.active[a]].signed_distance_within(sphere.centre, bound) - sphere.radius);
       }
       ws.clearance[std::size_t(ws.num_listed)] = clearance;
       ++ws.num_listed;

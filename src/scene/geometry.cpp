@@ -7,13 +7,39 @@
 namespace reachcast {
 namespace {
 
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// True if the distance whose square is `squared` is certainly above `bound`: the relative margin
+// covers the roundings of the square, of the bound and of the root, so the root (a long latency)
+// is skipped only when the distance computed with it would not be below `bound` either.
+bool certainly_above(double squared, double bound) {
+  if (!(bound > 0.0)) return squared > 0.0;
+  return squared > bound * bound * (1.0 + 1e-12);
+}
+
 // Exact signed distance to an axis-aligned box of half extents h centred at the origin; also the
 // 2-D (radial, axial) form of a capped cylinder. Zero extents degrade to point/segment distances.
+// +infinity when it is certainly above `bound` (outside, and the outside distance shows it).
 template <int N>
 double box_distance(const Eigen::Matrix<double, N, 1>& local,
-                    const Eigen::Matrix<double, N, 1>& h) {
+                    const Eigen::Matrix<double, N, 1>& h,
+                    double bound) {
   const Eigen::Matrix<double, N, 1> q = local.cwiseAbs() - h;
-  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+  const double outside2 = q.cwiseMax(0.0).squaredNorm();
+  if (certainly_above(outside2, bound)) return kInfinity;
+  return std::sqrt(outside2) + std::min(q.maxCoeff(), 0.0);
+}
+
+// Distance from `point` to the segment a–b minus `radius`, +infinity when certainly above `bound`.
+double segment_distance_within(
+    const Vector3& a, const Vector3& b, const Vector3& point, double radius, double bound) {
+  const Vector3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  // a == b (or nearly): the projection parameter is meaningless, use the end point.
+  const double t = len2 > 0.0 ? std::clamp((point - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  const double d2 = (point - (a + t * ab)).squaredNorm();
+  if (certainly_above(d2, bound + radius)) return kInfinity;
+  return std::sqrt(d2) - radius;
 }
 
 }  // namespace
@@ -33,15 +59,15 @@ const char* to_string(ShapeType type) {
 }
 
 double segment_distance(const Vector3& a, const Vector3& b, const Vector3& point) {
-  const Vector3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  // a == b (or nearly): the projection parameter is meaningless, use the end point.
-  const double t = len2 > 0.0 ? std::clamp((point - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (point - (a + t * ab)).norm();
+  return segment_distance_within(a, b, point, 0.0, kInfinity);
 }
 
 double signed_distance(const Capsule& capsule, const Vector3& point) {
-  return segment_distance(capsule.a, capsule.b, point) - capsule.radius;
+  return signed_distance_within(capsule, point, kInfinity);
+}
+
+double signed_distance_within(const Capsule& capsule, const Vector3& point, double bound) {
+  return segment_distance_within(capsule.a, capsule.b, point, capsule.radius, bound);
 }
 
 Matrix3 rotation_from_rpy(double roll, double pitch, double yaw) {
@@ -65,22 +91,43 @@ double Obstacle::bounding_radius() const {
 }
 
 double Obstacle::signed_distance(const Vector3& point) const {
+  return signed_distance_within(point, kInfinity);
+}
+
+double Obstacle::signed_distance_within(const Vector3& point, double bound) const {
   switch (shape) {
-    case ShapeType::sphere:
-      return (point - position).norm() - radius;
+    case ShapeType::sphere: {
+      const double d2 = (point - position).squaredNorm();
+      if (certainly_above(d2, bound + radius)) return kInfinity;
+      return std::sqrt(d2) - radius;
+    }
     case ShapeType::capsule: {
       const Vector3 half = (0.5 * length) * rotation.col(2);
-      return segment_distance(position - half, position + half, point) - radius;
+      return segment_distance_within(position - half, position + half, point, radius, bound);
     }
-    case ShapeType::box:
-      return box_distance<3>(rotation.transpose() * (point - position), 0.5 * size);
+    case ShapeType::box: {
+      // Rᵀ (point − position) − h on scalars, summed in the order of the Eigen expression: the
+      // vector temporaries stalled on store-to-load forwarding in this hot path.
+      const double d0 = point.x() - position.x(), d1 = point.y() - position.y(),
+                   d2 = point.z() - position.z();
+      double outside2 = 0.0, top = -kInfinity;
+      for (int i = 0; i < 3; ++i) {
+        const double local = (rotation(0, i) * d0 + rotation(1, i) * d1) + rotation(2, i) * d2;
+        const double q = std::abs(local) - 0.5 * size[i];
+        const double o = std::max(q, 0.0);
+        outside2 += o * o;
+        top = std::max(top, q);
+      }
+      if (certainly_above(outside2, bound)) return kInfinity;
+      return std::sqrt(outside2) + std::min(top, 0.0);
+    }
     case ShapeType::cylinder: {
       const Vector3 local = rotation.transpose() * (point - position);
       return box_distance<2>(Eigen::Vector2d(local.head<2>().norm(), local.z()),
-                             Eigen::Vector2d(radius, 0.5 * length));
+                             Eigen::Vector2d(radius, 0.5 * length), bound);
     }
   }
-  return std::numeric_limits<double>::infinity();
+  return kInfinity;
 }
 
 }  // namespace reachcast

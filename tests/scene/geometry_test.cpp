@@ -156,6 +156,42 @@ TEST(Geometry, PrimitivesMatchBruteForceSurfaceSampling) {
   }
 }
 
+// signed_distance_within(p, bound): the exact distance, to the bit, whenever that is below the
+// bound; +infinity only when the distance is not below it; and it does skip, also for bounds
+// within rounding of the distance.
+TEST(Geometry, DistanceWithinABoundIsExactBelowItAndInfiniteOnlyAboveIt) {
+  RandomStream rng(13);
+  for (const Obstacle& o : test_obstacles(rng)) {
+    const Capsule capsule{o.position, o.position + o.rotation.col(2) * o.length, o.radius};
+    int skipped = 0, exact = 0;
+    for (int trial = 0; trial < 4000; ++trial) {
+      const Vector3 p = o.position + o.rotation * random_vector(rng, 0.5);
+      const double d = o.signed_distance(p), dc = signed_distance(capsule, p);
+      const double u = rng.uniform();
+      // Bounds far from the distance, and within a few roundings of it, of either sign.
+      const double bound = trial % 4 == 0   ? d * (1.0 + (u - 0.5) * 1e-15)
+                           : trial % 4 == 1 ? d + (u - 0.5) * 1e-3
+                                            : 0.6 * (u - 0.3);
+      const double within = o.signed_distance_within(p, bound);
+      const double within_c = signed_distance_within(capsule, p, bound);
+      if (within == std::numeric_limits<double>::infinity()) {
+        EXPECT_GE(d, bound) << o.name << " at bound " << bound;
+        ++skipped;
+      } else {
+        EXPECT_EQ(within, d) << o.name;
+        exact += d < bound;
+      }
+      if (within_c == std::numeric_limits<double>::infinity()) {
+        EXPECT_GE(dc, bound) << "capsule at bound " << bound;
+      } else {
+        EXPECT_EQ(within_c, dc);
+      }
+    }
+    EXPECT_GT(skipped, 1000) << o.name;
+    EXPECT_GT(exact, 500) << o.name;
+  }
+}
+
 TEST(Geometry, DistanceIsOneLipschitzAndZeroOnTheSurface) {
   RandomStream rng(12);
   for (const Obstacle& o : test_obstacles(rng)) {

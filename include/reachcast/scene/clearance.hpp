@@ -20,8 +20,11 @@ struct Collider {
   const Capsule* capsule = nullptr;  ///< a partner capsule
   int scene_index = -1;              ///< index in the scene's obstacles, −1 for the partner
 
-  double signed_distance(const Vector3& point) const {
-    return shape ? shape->signed_distance(point) : reachcast::signed_distance(*capsule, point);
+  /// The primitive's signed distance at `point` when it may be below `limit`, else +infinity
+  /// (Obstacle::signed_distance_within).
+  double signed_distance_within(const Vector3& point, double limit) const {
+    return shape ? shape->signed_distance_within(point, limit)
+                 : reachcast::signed_distance_within(*capsule, point, limit);
   }
 };
 

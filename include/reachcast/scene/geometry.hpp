@@ -38,6 +38,9 @@ struct Obstacle {
 
   /// Exact signed distance from a point to the surface (negative inside).
   double signed_distance(const Vector3& point) const;
+  /// signed_distance(point), the same value, when it may be below `bound`; +infinity when it is
+  /// certainly not (the squared distance shows it, and the square root is skipped).
+  double signed_distance_within(const Vector3& point, double bound) const;
   /// Radius of the ball about `position` that contains the obstacle: ‖p − position‖ − radius is
   /// a lower bound of signed_distance(p), a cheap test that rules most obstacles out.
   double bounding_radius() const;
@@ -45,6 +48,9 @@ struct Obstacle {
 
 /// Exact signed distance between a point and a capsule's surface (a == b: a sphere).
 double signed_distance(const Capsule& capsule, const Vector3& point);
+/// The same when it may be below `bound`, +infinity when it is certainly not
+/// (Obstacle::signed_distance_within).
+double signed_distance_within(const Capsule& capsule, const Vector3& point, double bound);
 
 /// Radius of the ball about the capsule's midpoint that contains it.
 inline double bounding_radius(const Capsule& c) { return 0.5 * (c.b - c.a).norm() + c.radius; }
