@@ -3,9 +3,9 @@
 ///   min (ξ' − ξ)ᵀ A (ξ' − ξ)  s.t.  lower ≤ ξ' ≤ upper,
 /// over the waypoints after the first (which stays fixed), A a positive definite band matrix
 /// (the fixed-end acceleration or jerk metric, reference §4.2 step 2). The original solved this
-/// with a dense dual QP (eiquadprog); here an active-set method on band systems solves it exactly
-/// in a few band factorisations, and a trajectory already within limits is returned as
-/// it is without any solve.
+/// with a dense dual QP (eiquadprog); here a dual active set on the few held variables (with the
+/// metric's inverse, computed once) solves it exactly, band factorisations taking over when many
+/// are held, and a trajectory already within limits is returned as it is without any solve.
 
 #include <string>
 #include <vector>
