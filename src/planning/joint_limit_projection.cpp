@@ -100,6 +100,20 @@ void BoxQpWorkspace::reserve(int size, int bandwidth) {
 
 namespace {
 
+// The free variable farthest outside its bounds, −1 if none is outside: the variable both dual
+// phases hold next.
+int most_violated_free(
+    int n, const int* state, const double* x, const double* lower, const double* upper) {
+  double violation = 0.0;
+  int hold = -1;
+  for (int i = 0; i < n; ++i) {
+    if (state[i] != kFree) continue;
+    const double v = std::max(lower[i] - x[i], x[i] - upper[i]);
+    if (v > violation) violation = v, hold = i;
+  }
+  return hold;
+}
+
 // The dual phase of solve_box_qp on the held variables, with G = A⁻¹ dense: with the held set H
 // at its bounds b_H, the minimiser over the free variables is x = t + G_{:,H} λ with
 // G_HH λ = b_H − t_H, and A (x − t) = E_H λ, so λ are the held variables' multipliers (the
@@ -177,13 +191,7 @@ bool dense_dual(const Matrix& inverse,
       if (!solve_held()) return false;
       continue;
     }
-    double violation = 0.0;
-    int hold = -1;
-    for (int i = 0; i < n; ++i) {
-      if (state[i] != kFree) continue;
-      const double v = std::max(lower[i] - x[i], x[i] - upper[i]);
-      if (v > violation) violation = v, hold = i;
-    }
+    const int hold = most_violated_free(n, state, x, lower, upper);
     if (hold < 0) break;
     state[hold] = x[hold] < lower[hold] ? kAtLower : kAtUpper;
     held[h++] = hold;
@@ -349,13 +357,7 @@ BoxQpResult solve_box_qp(const BandMatrix& a,
       continue;
     }
     // Hold the most violated free variable, if any.
-    double violation = 0.0;
-    int hold = -1;
-    for (int i = 0; i < n; ++i) {
-      if (state[i] != kFree) continue;
-      const double v = std::max(lower[i] - x[i], x[i] - upper[i]);
-      if (v > violation) violation = v, hold = i;
-    }
+    const int hold = most_violated_free(n, state, x.data(), lower.data(), upper.data());
     if (hold < 0) {
       solved = true;
       break;
