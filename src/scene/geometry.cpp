@@ -17,17 +17,18 @@ bool certainly_above(double squared, double bound) {
   return squared > bound * bound * (1.0 + 1e-12);
 }
 
-// Exact signed distance to an axis-aligned box of half extents h centred at the origin; also the
-// 2-D (radial, axial) form of a capped cylinder. Zero extents degrade to point/segment distances.
+// Signed distance to an axis-aligned box from q = |local| − h on each of its n axes (3; 2 for the
+// (radial, axial) form of a capped cylinder); zero extents degrade to point/segment distances.
 // +infinity when it is certainly above `bound` (outside, and the outside distance shows it).
-template <int N>
-double box_distance(const Eigen::Matrix<double, N, 1>& local,
-                    const Eigen::Matrix<double, N, 1>& h,
-                    double bound) {
-  const Eigen::Matrix<double, N, 1> q = local.cwiseAbs() - h;
-  const double outside2 = q.cwiseMax(0.0).squaredNorm();
+double box_distance(const double* q, int n, double bound) {
+  double outside2 = 0.0, top = -kInfinity;
+  for (int i = 0; i < n; ++i) {
+    const double o = std::max(q[i], 0.0);
+    outside2 += o * o;
+    top = std::max(top, q[i]);
+  }
   if (certainly_above(outside2, bound)) return kInfinity;
-  return std::sqrt(outside2) + std::min(q.maxCoeff(), 0.0);
+  return std::sqrt(outside2) + std::min(top, 0.0);
 }
 
 // Distance from `point` to the segment a–b minus `radius`, +infinity when certainly above `bound`.
@@ -106,25 +107,22 @@ double Obstacle::signed_distance_within(const Vector3& point, double bound) cons
       return segment_distance_within(position - half, position + half, point, radius, bound);
     }
     case ShapeType::box: {
-      // Rᵀ (point − position) − h on scalars, summed in the order of the Eigen expression: the
-      // vector temporaries stalled on store-to-load forwarding in this hot path.
+      // Rᵀ (point − position) on scalars, summed in the order of the Eigen expression: its vector
+      // temporaries stalled on store-to-load forwarding in this hot path.
       const double d0 = point.x() - position.x(), d1 = point.y() - position.y(),
                    d2 = point.z() - position.z();
-      double outside2 = 0.0, top = -kInfinity;
+      double q[3];
       for (int i = 0; i < 3; ++i) {
         const double local = (rotation(0, i) * d0 + rotation(1, i) * d1) + rotation(2, i) * d2;
-        const double q = std::abs(local) - 0.5 * size[i];
-        const double o = std::max(q, 0.0);
-        outside2 += o * o;
-        top = std::max(top, q);
+        q[i] = std::abs(local) - 0.5 * size[i];
       }
-      if (certainly_above(outside2, bound)) return kInfinity;
-      return std::sqrt(outside2) + std::min(top, 0.0);
+      return box_distance(q, 3, bound);
     }
     case ShapeType::cylinder: {
       const Vector3 local = rotation.transpose() * (point - position);
-      return box_distance<2>(Eigen::Vector2d(local.head<2>().norm(), local.z()),
-                             Eigen::Vector2d(radius, 0.5 * length), bound);
+      const double q[2] = {std::abs(local.head<2>().norm()) - radius,
+                           std::abs(local.z()) - 0.5 * length};
+      return box_distance(q, 2, bound);
     }
   }
   return kInfinity;
