@@ -124,6 +124,10 @@ add_library(reachcast
 add_library(reachcast::reachcast ALIAS reachcast)
 target_compile_features(reachcast PUBLIC cxx_std_20)
 target_compile_options(reachcast PRIVATE ${REACHCAST_WARNINGS})
+# Reproducible arithmetic: no contraction into FMA, so the SIMD clones picked at run time (and
+# other architectures) round as baseline x86-64 does; sqrt without errno, so lane loops vectorise.
+target_compile_options(reachcast PRIVATE
+  "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off;-fno-math-errno>")
 target_include_directories(reachcast PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -5,6 +5,7 @@
 
 #include "detail/fast_sincos.hpp"
 #include "detail/joint_centres_batch.hpp"
+#include "reachcast/core/error.hpp"
 
 namespace reachcast {
 namespace {
@@ -213,20 +214,8 @@ template <int A, int B>
   }
 }
 
-// The block compiled twice: for baseline x86-64 (2 doubles per vector) and for AVX (4), picked
-// once at run time. AVX without FMA performs the same roundings, so the results are identical.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define REACHCAST_AVX_CLONE 1
-__attribute__((target("avx"))) void centres_block_avx(const HumanModel& model,
-                                                      const double* q,
-                                                      Index q_stride,
-                                                      int count,
-                                                      double* points,
-                                                      Index points_stride) {
-  centres_block(model, q, q_stride, count, points, points_stride);
-}
-#endif
-
+// The block compiled for baseline x86-64 (2 doubles per vector), AVX (4) and AVX-512 (8)
+// (simd.hpp).
 void centres_block_baseline(const HumanModel& model,
                             const double* q,
                             Index q_stride,
@@ -236,13 +225,34 @@ void centres_block_baseline(const HumanModel& model,
   centres_block(model, q, q_stride, count, points, points_stride);
 }
 
+#ifdef REACHCAST_SIMD_CLONES
+__attribute__((target("avx"))) void centres_block_avx(const HumanModel& model,
+                                                      const double* q,
+                                                      Index q_stride,
+                                                      int count,
+                                                      double* points,
+                                                      Index points_stride) {
+  centres_block(model, q, q_stride, count, points, points_stride);
+}
+
+__attribute__((target("avx512f"))) void centres_block_avx512(const HumanModel& model,
+                                                             const double* q,
+                                                             Index q_stride,
+                                                             int count,
+                                                             double* points,
+                                                             Index points_stride) {
+  centres_block(model, q, q_stride, count, points, points_stride);
+}
+#else
+constexpr auto centres_block_avx = centres_block_baseline;
+constexpr auto centres_block_avx512 = centres_block_baseline;
+#endif
+
 using BlockFunction = void (*)(const HumanModel&, const double*, Index, int, double*, Index);
 
-BlockFunction pick_block_function() {
-#ifdef REACHCAST_AVX_CLONE
-  if (__builtin_cpu_supports("avx")) return centres_block_avx;
-#endif
-  return centres_block_baseline;
+BlockFunction block_function(SimdKernel kernel) {
+  return simd_variant<BlockFunction>(kernel, centres_block_baseline, centres_block_avx,
+                                     centres_block_avx512);
 }
 
 }  // namespace
@@ -252,8 +262,11 @@ void joint_centres_batch(const HumanModel& model,
                          Index q_stride,
                          Index n,
                          double* points,
-                         Index points_stride) {
-  static const BlockFunction block = pick_block_function();
+                         Index points_stride,
+                         SimdKernel kernel) {
+  static const BlockFunction best = block_function(SimdKernel::best);
+  const BlockFunction block = kernel == SimdKernel::best ? best : block_function(kernel);
+  check_argument(block != nullptr, "joint_centres_batch(): kernel not supported on this CPU");
   for (Index i = 0; i < n; i += kLanes) {
     const int count = int(std::min<Index>(kLanes, n - i));
     block(model, q + i * q_stride, q_stride, count, points + i * points_stride, points_stride);

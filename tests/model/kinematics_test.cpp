@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "model/detail/joint_centres_batch.hpp"
 #include "reachcast/core/error.hpp"
 #include "reachcast/core/random.hpp"
 #include "support/data.hpp"
@@ -98,27 +99,57 @@ TEST(Kinematics, BatchAgreesWithSingleAndRestingPostureHangsArm) {
 }
 
 // The batched joint centres (structure of arrays, no frames) must reproduce the per-configuration
-// chain value for value, for any count (blocks with a remainder) and for angles in all quadrants.
+// chain value for value, for any count (blocks with a remainder), for angles in all quadrants
+// and with every kernel variant this CPU runs.
 TEST(Kinematics, BatchedJointCentresEqualSingleExactly) {
+  using detail::SimdKernel;
   const HumanModel model = HumanModel::load_default();
   RandomStream rng(5);
-  for (const Index n : {Index(1), Index(7), Index(8), Index(37)}) {
-    Matrix positions(kNumDof, n);
-    for (Index c = 0; c < n; ++c) {
-      for (int d = 0; d < kNumDof; ++d) {
-        positions(d, c) = model.resting_posture()[d] + 8.0 * (rng.uniform() - 0.5);
+  int kernels_run = 0;
+  for (const SimdKernel kernel :
+       {SimdKernel::best, SimdKernel::baseline, SimdKernel::avx, SimdKernel::avx512}) {
+    if (!detail::simd_supported(kernel)) continue;
+    ++kernels_run;
+    for (const Index n : {Index(1), Index(7), Index(8), Index(37)}) {
+      Matrix positions(kNumDof, n);
+      for (Index c = 0; c < n; ++c) {
+        for (int d = 0; d < kNumDof; ++d) {
+          positions(d, c) = model.resting_posture()[d] + 8.0 * (rng.uniform() - 0.5);
+        }
+      }
+      Matrix points(3 * kNumPoints, n);
+      detail::joint_centres_batch(model, positions.data(), kNumDof, n, points.data(),
+                                  3 * kNumPoints, kernel);
+      for (Index c = 0; c < n; ++c) {
+        KinematicsData data;
+        forward_kinematics(model, positions.col(c), &data);
+        for (int k = 0; k < kNumPoints; ++k) {
+          for (int e = 0; e < 3; ++e) {
+            EXPECT_EQ(points(3 * k + e, c), data.points[k][e]) << "kernel " << int(kernel);
+          }
+        }
       }
     }
-    Matrix points;
-    forward_kinematics_batch(model, positions, &points);
-    ASSERT_EQ(points.rows(), 3 * kNumPoints);
-    ASSERT_EQ(points.cols(), n);
-    for (Index c = 0; c < n; ++c) {
-      KinematicsData data;
-      forward_kinematics(model, positions.col(c), &data);
-      for (int k = 0; k < kNumPoints; ++k) {
-        for (int e = 0; e < 3; ++e) EXPECT_EQ(points(3 * k + e, c), data.points[k][e]);
-      }
+  }
+  EXPECT_GE(kernels_run, 2);  // best and baseline run everywhere
+}
+
+// The public batch goes through the same kernels.
+TEST(Kinematics, ForwardKinematicsBatchGivesTheJointCentres) {
+  const HumanModel model = HumanModel::load_default();
+  Matrix positions(kNumDof, 11);
+  for (Index c = 0; c < 11; ++c) {
+    positions.col(c) = model.resting_posture() + 0.05 * double(c) * Vector::Ones(kNumDof);
+  }
+  Matrix points;
+  forward_kinematics_batch(model, positions, &points);
+  ASSERT_EQ(points.rows(), 3 * kNumPoints);
+  ASSERT_EQ(points.cols(), 11);
+  for (Index c = 0; c < 11; ++c) {
+    KinematicsData data;
+    forward_kinematics(model, positions.col(c), &data);
+    for (int k = 0; k < kNumPoints; ++k) {
+      for (int e = 0; e < 3; ++e) EXPECT_EQ(points(3 * k + e, c), data.points[k][e]);
     }
   }
 }
