@@ -4,11 +4,61 @@
 #include <cmath>
 #include <limits>
 
+#include "detail/clearance_with.hpp"
+#include "detail/distance_kernels.hpp"
+#include "reachcast/core/error.hpp"
+
 namespace reachcast {
 namespace {
 
 // Rounding margin (m) of the broad phase's bounding balls: keeps them conservative.
 constexpr double kBoundMargin = 1e-9;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// The spheres of a segment are processed kLanes at a time, structure of arrays.
+constexpr int kLanes = 8;
+
+struct LanePoints {
+  double x[kLanes], y[kLanes], z[kLanes];
+};
+
+// Signed distances of one collider at the lanes' points: the values of its scalar query
+// (distance_kernels.hpp), all lanes computed, no early exit.
+[[gnu::always_inline]] inline void lane_distances(const Collider& col,
+                                                  const LanePoints& p,
+                                                  double* out) {
+  using namespace detail;
+  if (col.capsule) {
+    const SegmentData segment = segment_data(col.capsule->a, col.capsule->b);
+    for (int b = 0; b < kLanes; ++b) {
+      out[b] = distance_of(segment_parts(segment, col.capsule->radius, p.x[b], p.y[b], p.z[b]));
+    }
+    return;
+  }
+  const Obstacle& o = *col.shape;
+  switch (o.shape) {
+    case ShapeType::box:
+      for (int b = 0; b < kLanes; ++b) out[b] = distance_of(box_parts(o, p.x[b], p.y[b], p.z[b]));
+      return;
+    case ShapeType::cylinder:
+      for (int b = 0; b < kLanes; ++b) {
+        out[b] = distance_of(cylinder_parts(o, p.x[b], p.y[b], p.z[b]));
+      }
+      return;
+    case ShapeType::sphere:
+      for (int b = 0; b < kLanes; ++b) {
+        out[b] = distance_of(ball_parts(o.position, o.radius, p.x[b], p.y[b], p.z[b]));
+      }
+      return;
+    case ShapeType::capsule: {
+      const SegmentData axis = capsule_axis(o);
+      for (int b = 0; b < kLanes; ++b) {
+        out[b] = distance_of(segment_parts(axis, o.radius, p.x[b], p.y[b], p.z[b]));
+      }
+      return;
+    }
+  }
+}
 
 Eigen::Map<const Vector3> centre_of(const double* joint_centres, Point p) {
   return Eigen::Map<const Vector3>(joint_centres + 3 * int(p));
@@ -36,20 +86,20 @@ void ColliderSet::add(const PartnerState& partner) {
 
 void ClearanceWorkspace::reserve(const ArmSphereLayout& layout, int colliders) {
   const auto spheres_count = std::size_t(layout.total());
-  if (spheres.size() < spheres_count) spheres.resize(spheres_count);
   if (clearance.size() < spheres_count) clearance.resize(spheres_count);
   near.reserve(std::size_t(colliders));
   active.reserve(std::size_t(colliders));
   active_distance.reserve(std::size_t(colliders));
 }
 
-double arm_clearance(const HumanModel& /*model*/,
-                     const ArmSphereLayout& layout,
-                     const double* joint_centres,
-                     const ColliderSet& colliders,
-                     int hand_skip,
-                     double threshold,
-                     ClearanceWorkspace* workspace) {
+namespace {
+
+[[gnu::always_inline]] inline double clearance_of(const ArmSphereLayout& layout,
+                                                  const double* joint_centres,
+                                                  const ColliderSet& colliders,
+                                                  int hand_skip,
+                                                  double threshold,
+                                                  ClearanceWorkspace* workspace) {
   ClearanceWorkspace& ws = *workspace;
   ws.num_listed = 0;
   ws.listed_segments = 0;
@@ -125,28 +175,116 @@ double arm_clearance(const HumanModel& /*model*/,
       ws.active_distance[b] = d;
       ws.active[b] = c;
     }
-    arm_segment_spheres(layout, joint_centres, s, ws.spheres.data());
     ws.listed_segments |= 1 << s;
-    const std::size_t num_active = ws.active.size();
-    for (int j = begin; j < end; ++j) {
-      const Sphere& sphere = ws.spheres[std::size_t(j)];
-      const double offset = (sphere.centre - centre).norm() + sphere.radius;
-      double clearance = std::numeric_limits<double>::infinity();
-      for (std::size_t a = 0; a < num_active; ++a) {
-        const double lower = ws.active_distance[a] - offset;
-        if (lower >= threshold || lower >= clearance) break;  // so are the farther ones
-        // A distance certainly not below min(threshold, clearance) changes nothing listed.
-        const double bound = std::min(threshold, clearance) + sphere.radius;
-        clearance = std::min(
-            clearance,
-            colliders[ws.active[a]].signed_distance_within(sphere.centre, bound) - sphere.radius);
+    // The segment's spheres, evenly spaced from joint s to joint s + 1 (arm_segment_spheres),
+    // kLanes at a time; missing lanes repeat the last sphere. A sphere at distance o from the
+    // centre has clearance ≥ s_c − o − r for each collider: the colliders are taken nearest first
+    // until none can bring a lane's clearance below min(threshold, clearance found).
+    const int count = end - begin;
+    const double r = layout.radius[s];
+    const Vector3 from = joints[s], step = joints[s + 1] - joints[s];
+    for (int chunk = 0; chunk < count; chunk += kLanes) {
+      LanePoints p;
+      double reach[kLanes], clearance[kLanes], distance[kLanes];
+      for (int b = 0; b < kLanes; ++b) {
+        const int k = std::min(chunk + b, count - 1);
+        const double t = count > 1 ? double(k) / double(count - 1) : 0.0;
+        p.x[b] = from.x() + t * step.x();
+        p.y[b] = from.y() + t * step.y();
+        p.z[b] = from.z() + t * step.z();
+        const double dx = p.x[b] - centre.x(), dy = p.y[b] - centre.y(), dz = p.z[b] - centre.z();
+        reach[b] = std::sqrt((dx * dx + dy * dy) + dz * dz) + r;
+        clearance[b] = kInfinity;
       }
-      ws.clearance[std::size_t(ws.num_listed)] = clearance;
-      ++ws.num_listed;
-      smallest = std::min(smallest, clearance);
+      for (std::size_t a = 0; a < ws.active.size(); ++a) {
+        // Lane b needs collider a while s_a − reach_b < min(threshold, clearance_b).
+        double needed = -kInfinity;
+        for (int b = 0; b < kLanes; ++b) {
+          needed = std::max(needed, std::min(threshold, clearance[b]) + reach[b]);
+        }
+        if (!(ws.active_distance[a] < needed)) break;  // nor the farther ones
+        lane_distances(colliders[ws.active[a]], p, distance);
+        for (int b = 0; b < kLanes; ++b) clearance[b] = std::min(clearance[b], distance[b] - r);
+      }
+      const int lanes = std::min(kLanes, count - chunk);
+      for (int b = 0; b < lanes; ++b) {
+        ws.clearance[std::size_t(ws.num_listed)] = clearance[b];
+        ++ws.num_listed;
+        smallest = std::min(smallest, clearance[b]);
+      }
     }
   }
   return smallest;
+}
+
+using ClearanceFunction = double (*)(
+    const ArmSphereLayout&, const double*, const ColliderSet&, int, double, ClearanceWorkspace*);
+
+// The query compiled for baseline x86-64, AVX and AVX-512: the lane loops 2, 4 or 8 doubles wide
+// (simd.hpp).
+double clearance_baseline(const ArmSphereLayout& layout,
+                          const double* joint_centres,
+                          const ColliderSet& colliders,
+                          int hand_skip,
+                          double threshold,
+                          ClearanceWorkspace* workspace) {
+  return clearance_of(layout, joint_centres, colliders, hand_skip, threshold, workspace);
+}
+
+#ifdef REACHCAST_SIMD_CLONES
+__attribute__((target("avx"))) double clearance_avx(const ArmSphereLayout& layout,
+                                                    const double* joint_centres,
+                                                    const ColliderSet& colliders,
+                                                    int hand_skip,
+                                                    double threshold,
+                                                    ClearanceWorkspace* workspace) {
+  return clearance_of(layout, joint_centres, colliders, hand_skip, threshold, workspace);
+}
+
+__attribute__((target("avx512f"))) double clearance_avx512(const ArmSphereLayout& layout,
+                                                           const double* joint_centres,
+                                                           const ColliderSet& colliders,
+                                                           int hand_skip,
+                                                           double threshold,
+                                                           ClearanceWorkspace* workspace) {
+  return clearance_of(layout, joint_centres, colliders, hand_skip, threshold, workspace);
+}
+#else
+constexpr auto clearance_avx = clearance_baseline;
+constexpr auto clearance_avx512 = clearance_baseline;
+#endif
+
+using ClearanceFunction = double (*)(
+    const ArmSphereLayout&, const double*, const ColliderSet&, int, double, ClearanceWorkspace*);
+
+ClearanceFunction clearance_function(detail::SimdKernel kernel) {
+  return detail::simd_variant<ClearanceFunction>(kernel, clearance_baseline, clearance_avx,
+                                                 clearance_avx512);
+}
+
+}  // namespace
+
+double detail::arm_clearance_with(SimdKernel kernel,
+                                  const ArmSphereLayout& layout,
+                                  const double* joint_centres,
+                                  const ColliderSet& colliders,
+                                  int hand_skip,
+                                  double threshold,
+                                  ClearanceWorkspace* workspace) {
+  const ClearanceFunction clearance = clearance_function(kernel);
+  check_argument(clearance != nullptr, "arm_clearance(): kernel not supported on this CPU");
+  return clearance(layout, joint_centres, colliders, hand_skip, threshold, workspace);
+}
+
+double arm_clearance(const HumanModel& /*model*/,
+                     const ArmSphereLayout& layout,
+                     const double* joint_centres,
+                     const ColliderSet& colliders,
+                     int hand_skip,
+                     double threshold,
+                     ClearanceWorkspace* workspace) {
+  static const ClearanceFunction clearance = clearance_function(detail::SimdKernel::best);
+  return clearance(layout, joint_centres, colliders, hand_skip, threshold, workspace);
 }
 
 }  // namespace reachcast

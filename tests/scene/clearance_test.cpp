@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "reachcast/core/random.hpp"
+#include "scene/detail/clearance_with.hpp"
 
 namespace reachcast {
 namespace {
@@ -66,14 +67,28 @@ const World& world() {
     q[dof::kPelvisRotZ] = 3.14159265358979323846;
     out.partner = human_partner_state(model(), q);
     out.partner.shapes.push_back(box_at(palm + Vector3(0.2, -0.2, 0.1), Vector3(0.1, 0.1, 0.1)));
+    // A ball and a tilted capsule: the remaining primitive kinds.
+    Obstacle ball;
+    ball.shape = ShapeType::sphere;
+    ball.radius = 0.06;
+    ball.position = elbow + Vector3(-0.1, -0.08, 0.05);
+    Obstacle capsule;
+    capsule.shape = ShapeType::capsule;
+    capsule.radius = 0.04;
+    capsule.length = 0.25;
+    capsule.position = palm + Vector3(-0.1, 0.12, 0.05);
+    capsule.rotation = rotation_from_rpy(0.7, -0.4, 0.3);
+    out.partner.shapes.push_back(ball);
+    out.partner.shapes.push_back(capsule);
     return out;
   }();
   return w;
 }
 
 // Clearance of every arm sphere by brute force: every obstacle, capsule and shape.
-std::vector<double> brute_force(const KinematicsData& fk, int hand_skip) {
-  const ArmSphereLayout layout = arm_sphere_layout(model());
+std::vector<double> brute_force(const ArmSphereLayout& layout,
+                                const KinematicsData& fk,
+                                int hand_skip) {
   std::vector<Sphere> spheres(std::size_t(layout.total()));
   arm_spheres(model(), layout, fk, spheres.data());
   std::vector<double> out;
@@ -107,7 +122,7 @@ ColliderSet colliders() {
 TEST(ColliderSet, SceneFirstThenPartnerCapsulesThenShapes) {
   const ColliderSet set = colliders();
   const int num_scene = int(world().scene.obstacles().size());
-  ASSERT_EQ(set.size(), num_scene + kNumPartnerCapsules + 1);
+  ASSERT_EQ(set.size(), num_scene + kNumPartnerCapsules + 3);
   for (int c = 0; c < set.size(); ++c) {
     EXPECT_EQ(set[c].scene_index, c < num_scene ? c : -1);
     EXPECT_EQ(set[c].capsule != nullptr, c >= num_scene && c < num_scene + kNumPartnerCapsules);
@@ -116,9 +131,12 @@ TEST(ColliderSet, SceneFirstThenPartnerCapsulesThenShapes) {
 
 // Random arm configurations: with an infinite threshold every sphere is listed with its exact
 // clearance; with a finite one the listed spheres are exact below the threshold and the others
-// are at least the threshold away.
-TEST(ArmClearance, MatchesBruteForce) {
-  const ArmSphereLayout layout = arm_sphere_layout(model());
+// are at least the threshold away. Exact means equal to the bit, for every kernel variant this
+// CPU runs and with the model's layout and a finer one (segments of more spheres than one
+// lane block).
+void expect_brute_force_clearance(detail::SimdKernel kernel, const ArmSphereLayout& layout) {
+  SCOPED_TRACE(testing::Message() << "kernel " << int(kernel) << ", " << layout.total()
+                                  << " spheres");
   const ColliderSet set = colliders();
   ClearanceWorkspace ws;
   ws.reserve(layout, set.size());
@@ -130,9 +148,9 @@ TEST(ArmClearance, MatchesBruteForce) {
     for (int d = dof::kShoulderY1; d < kNumDof; ++d) q[d] += 0.6 * rng.normal();
     forward_kinematics(model(), q, &fk);
     const int skip = trial % 3 == 0 ? 0 : -1;
-    const std::vector<double> expected = brute_force(fk, skip);
+    const std::vector<double> expected = brute_force(layout, fk, skip);
     const double exact =
-        arm_clearance(model(), layout, fk.points[0].data(), set, skip, kInfinity, &ws);
+        detail::arm_clearance_with(kernel, layout, fk.points[0].data(), set, skip, kInfinity, &ws);
     ASSERT_EQ(std::size_t(ws.num_listed), expected.size());
     ASSERT_EQ(listed_spheres(layout, ws).size(), expected.size());
     double smallest = kInfinity;
@@ -145,7 +163,7 @@ TEST(ArmClearance, MatchesBruteForce) {
 
     const double threshold = 0.04;
     const double near =
-        arm_clearance(model(), layout, fk.points[0].data(), set, skip, threshold, &ws);
+        detail::arm_clearance_with(kernel, layout, fk.points[0].data(), set, skip, threshold, &ws);
     std::vector<bool> listed(expected.size(), false);
     const std::vector<int> spheres = listed_spheres(layout, ws);
     ASSERT_EQ(spheres.size(), std::size_t(ws.num_listed));
@@ -170,6 +188,24 @@ TEST(ArmClearance, MatchesBruteForce) {
   EXPECT_GT(penetrating, 10);
   EXPECT_LT(penetrating, 190);
   EXPECT_GT(within, 100);
+}
+
+TEST(ArmClearance, MatchesBruteForce) {
+  using detail::SimdKernel;
+  const ArmSphereLayout layout = arm_sphere_layout(model());
+  ArmSphereLayout fine = layout;
+  fine.upper_arm = 2 * layout.upper_arm + 3;
+  fine.forearm = 2 * layout.forearm + 1;
+  fine.hand = 9;
+  int kernels_run = 0;
+  for (const SimdKernel kernel :
+       {SimdKernel::best, SimdKernel::baseline, SimdKernel::avx, SimdKernel::avx512}) {
+    if (!detail::simd_supported(kernel)) continue;
+    ++kernels_run;
+    expect_brute_force_clearance(kernel, layout);
+    expect_brute_force_clearance(kernel, fine);
+  }
+  EXPECT_GE(kernels_run, 2);
 }
 
 TEST(ArmClearance, HandSkipsOnlyTheGivenSceneObstacle) {

@@ -53,7 +53,6 @@ class ColliderSet {
 /// s is, and the first `num_listed` entries of `clearance` are the listed spheres' clearances
 /// in sphere order. Sized once (by reserve or the first call), then allocation-free.
 struct ClearanceWorkspace {
-  std::vector<Sphere> spheres;  ///< the arm's spheres (placed only for listed segments)
   std::vector<int> near, active;
   std::vector<double> active_distance;
   int listed_segments = 0;
