@@ -16,6 +16,8 @@ function(reachcast_test path)
 endfunction()
 
 reachcast_test(core/random_test)
+reachcast_test(core/fast_exp_test)
+target_include_directories(core_fast_exp_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 reachcast_test(core/options_test)
 reachcast_test(core/input_test)
 reachcast_test(core/atomic_file_test)

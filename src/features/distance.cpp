@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "../core/detail/fast_exp.hpp"
+#include "../core/detail/simd.hpp"
+
 namespace reachcast {
 namespace {
 
@@ -19,10 +22,113 @@ std::vector<std::string> pair_names() {
 }  // namespace
 
 // Distance map of the reference (HRICS_human_features.cpp, DistanceFeature::getFeatures).
+constexpr double kRate = 1.791759469228055 / 0.16;  // ln 6 / 0.16
+
 double distance_potential(double d) {
-  constexpr double kRate = 1.791759469228055 / 0.16;  // ln 6 / 0.16
-  return d < kDistanceCutoff ? 5.0 * std::exp(-kRate * d) : 0.0;
+  return d < kDistanceCutoff ? 5.0 * detail::exp_nonpositive(-kRate * d) : 0.0;
 }
+
+namespace {
+
+// The 16 pairs of one waypoint, structure of arrays (pair k = 4a + b: active point a, partner
+// point b).
+struct PairPoints {
+  double x[kNumPairs], y[kNumPairs], z[kNumPairs];
+};
+
+// Sums (per pair) and per-waypoint weighted costs of the distance map along the trajectory: the
+// 16 pairs of a waypoint are computed together, without a branch, so the loop vectorises.
+[[gnu::always_inline]] inline void distance_sums(const TrajectoryKinematics& kinematics,
+                                                 const PartnerState* partner,
+                                                 Index partner_stride,
+                                                 const double* weights,
+                                                 double* per_waypoint,
+                                                 double* phi) {
+  const Index n = kinematics.num_waypoints;
+  const double dt = kinematics.dt;
+  const auto& points = distance_points();
+  // Sums and weights in locals (the outputs may alias anything, so accumulating in them would
+  // reload and store on every waypoint); each sum runs over the waypoints in order.
+  double sum[kNumPairs] = {}, weight[kNumPairs] = {};
+  if (per_waypoint) {
+    for (int k = 0; k < kNumPairs; ++k) weight[k] = weights[k];
+  }
+  PairPoints a, b;
+  for (Index i = 0; i < n; ++i) {
+    if (i == 0 || partner_stride != 0) {
+      const PartnerState& state = partner[i * partner_stride];
+      for (int k = 0; k < kNumPairs; ++k) {
+        const Vector3& y = state.points[std::size_t(k % kNumDistancePoints)];
+        b.x[k] = y.x();
+        b.y[k] = y.y();
+        b.z[k] = y.z();
+      }
+    }
+    const double* centres = kinematics.centres(i);
+    for (int k = 0; k < kNumPairs; ++k) {
+      const double* x = centres + 3 * int(points[std::size_t(k / kNumDistancePoints)]);
+      a.x[k] = x[0];
+      a.y[k] = x[1];
+      a.z[k] = x[2];
+    }
+    double cost[kNumPairs];
+    for (int k = 0; k < kNumPairs; ++k) {
+      const double dx = a.x[k] - b.x[k], dy = a.y[k] - b.y[k], dz = a.z[k] - b.z[k];
+      const double d2 = (dx * dx + dy * dy) + dz * dz;
+      const bool near = d2 < kDistanceCutoff * kDistanceCutoff;
+      const double f = 5.0 * detail::exp_nonpositive(-kRate * std::sqrt(near ? d2 : 0.0));
+      const double value = near ? f * dt : 0.0;
+      sum[k] += value;
+      cost[k] = weight[k] * value;
+    }
+    if (per_waypoint) {
+      // A pairwise tree: the same fixed order on every machine, and no chain of latencies.
+      for (int width = kNumPairs / 2; width > 0; width /= 2) {
+        for (int k = 0; k < width; ++k) cost[k] += cost[k + width];
+      }
+      per_waypoint[i] += cost[0];
+    }
+  }
+  for (int k = 0; k < kNumPairs; ++k) phi[k] = sum[k];
+}
+
+using SumsFunction = void (*)(
+    const TrajectoryKinematics&, const PartnerState*, Index, const double*, double*, double*);
+
+// distance_sums for baseline x86-64, AVX and AVX-512 (simd.hpp).
+void sums_baseline(const TrajectoryKinematics& kinematics,
+                   const PartnerState* partner,
+                   Index partner_stride,
+                   const double* weights,
+                   double* per_waypoint,
+                   double* phi) {
+  distance_sums(kinematics, partner, partner_stride, weights, per_waypoint, phi);
+}
+
+#ifdef REACHCAST_SIMD_CLONES
+__attribute__((target("avx"))) void sums_avx(const TrajectoryKinematics& kinematics,
+                                             const PartnerState* partner,
+                                             Index partner_stride,
+                                             const double* weights,
+                                             double* per_waypoint,
+                                             double* phi) {
+  distance_sums(kinematics, partner, partner_stride, weights, per_waypoint, phi);
+}
+
+__attribute__((target("avx512f"))) void sums_avx512(const TrajectoryKinematics& kinematics,
+                                                    const PartnerState* partner,
+                                                    Index partner_stride,
+                                                    const double* weights,
+                                                    double* per_waypoint,
+                                                    double* phi) {
+  distance_sums(kinematics, partner, partner_stride, weights, per_waypoint, phi);
+}
+#else
+constexpr auto sums_avx = sums_baseline;
+constexpr auto sums_avx512 = sums_baseline;
+#endif
+
+}  // namespace
 
 DistanceTerm::DistanceTerm(const FeatureSetOptions&)
     : FeatureTerm("distance", pair_names(), Split::per_waypoint) {}
@@ -32,38 +138,13 @@ void DistanceTerm::evaluate(const FeatureContext& context,
                             const double* weights,
                             TermWorkspace*,
                             const TermOutput& out) const {
-  const Index n = kinematics.num_waypoints;
-  const double dt = kinematics.dt;
-  const auto& points = distance_points();
-  double* per_waypoint = weights ? out.per_waypoint : nullptr;
-  // Sums and weights in locals (the outputs may alias anything, so accumulating in them would
-  // reload and store on every waypoint); each sum runs over the waypoints in order.
-  double sum[kNumPairs] = {}, weight[kNumPairs] = {};
-  if (per_waypoint) {
-    for (int k = 0; k < kNumPairs; ++k) weight[k] = weights[k];
-  }
+  static const SumsFunction sums = detail::simd_variant<SumsFunction>(
+      detail::SimdKernel::best, sums_baseline, sums_avx, sums_avx512);
   // A static partner is one state for every waypoint (stride 0).
   const bool forecast = !context.partner_forecast.empty();
   const PartnerState* partner = forecast ? context.partner_forecast.data() : &*context.partner;
-  const Index stride = forecast ? 1 : 0;
-  for (Index i = 0; i < n; ++i) {
-    const PartnerState& state = partner[i * stride];
-    const double* centres = kinematics.centres(i);
-    double cost = per_waypoint ? per_waypoint[i] : 0.0;
-    for (int a = 0; a < kNumDistancePoints; ++a) {
-      const Eigen::Map<const Vector3> xa(centres + 3 * int(points[a]));
-      for (int b = 0; b < kNumDistancePoints; ++b) {
-        const double d2 = (xa - state.points[b]).squaredNorm();
-        if (d2 >= kDistanceCutoff * kDistanceCutoff) continue;
-        const double value = distance_potential(std::sqrt(d2)) * dt;
-        const int k = kNumDistancePoints * a + b;
-        sum[k] += value;
-        cost += weight[k] * value;
-      }
-    }
-    if (per_waypoint) per_waypoint[i] = cost;
-  }
-  for (int k = 0; k < kNumPairs; ++k) out.phi[k] = sum[k];
+  sums(kinematics, partner, forecast ? 1 : 0, weights, weights ? out.per_waypoint : nullptr,
+       out.phi);
 }
 
 }  // namespace reachcast
