@@ -12,7 +12,10 @@ constexpr int kPad = TrajectoryKinematics::kPadding;
 // a fixed order, so results are deterministic (they differ from a plain Eigen squaredNorm by
 // reassociation only).
 template <int Rows>
-void stencil_sums(const double* p, Index stride, Index n, double out[4]) {
+[[gnu::always_inline]] inline void stencil_sums(const double* p,
+                                                Index stride,
+                                                Index n,
+                                                double out[4]) {
   double len[Rows] = {}, vel[Rows] = {}, acc[Rows] = {}, jerk[Rows] = {};
   for (Index i = 0; i < n; ++i) {
     const double* c = p + i * stride;  // columns i .. i + 6: p[i−3] .. p[i+3]
@@ -42,7 +45,10 @@ void stencil_sums(const double* p, Index stride, Index n, double out[4]) {
 // the padding copies they hold both ends at rest. Unlike the wide central stencils above (whose
 // velocity and jerk vanish on an alternating sequence), these see every frequency, so their
 // minimiser converges to the continuous one.
-void compact_sums(const double* p, Index stride, Index n, double out[3]) {
+[[gnu::always_inline]] inline void compact_sums(const double* p,
+                                                Index stride,
+                                                Index n,
+                                                double out[3]) {
   double vel[3] = {}, acc[3] = {}, jerk[3] = {};
   for (Index i = -1; i < n; ++i) {
     const double* c = p + (kPad - 1 + i) * stride;  // columns of p[i−1] … p[i+2]
@@ -59,6 +65,17 @@ void compact_sums(const double* p, Index stride, Index n, double out[3]) {
   out[0] = vel[0] + vel[1] + vel[2];
   out[1] = acc[0] + acc[1] + acc[2];
   out[2] = jerk[0] + jerk[1] + jerk[2];
+}
+
+// The three sums of a trajectory, compiled for baseline x86-64 and AVX-512 (the row loops
+// vectorise; no FMA contraction, so both round alike).
+__attribute__((target_clones("avx512f", "default"))) void smoothness_sums(
+    const TrajectoryKinematics& kinematics, double cfg[4], double wrist[4], double palm[3]) {
+  const Index n = kinematics.num_waypoints;
+  const Matrix& points = kinematics.joint_centres;
+  stencil_sums<kNumDof>(kinematics.configurations.data(), kinematics.configurations.rows(), n, cfg);
+  stencil_sums<3>(points.data() + 3 * int(Point::wrist), points.rows(), n, wrist);
+  compact_sums(points.data() + 3 * int(Point::palm), points.rows(), n, palm);
 }
 
 }  // namespace
@@ -91,10 +108,7 @@ void SmoothnessTerm::evaluate(const FeatureContext&,
   const double c_jerk = c_acc * inv_dt * inv_dt / 4.0;  // dt / (6dt³)²
   const Matrix& points = kinematics.joint_centres;
   double cfg_sums[4], wrist_sums[4], palm_sums[3];
-  stencil_sums<kNumDof>(kinematics.configurations.data(), kinematics.configurations.rows(), n,
-                        cfg_sums);
-  stencil_sums<3>(points.data() + 3 * int(Point::wrist), points.rows(), n, wrist_sums);
-  compact_sums(points.data() + 3 * int(Point::palm), points.rows(), n, palm_sums);
+  smoothness_sums(kinematics, cfg_sums, wrist_sums, palm_sums);
   double* s = out.phi;
   s[0] = cfg_sums[0];
   s[1] = cfg_sums[1] * c_vel;

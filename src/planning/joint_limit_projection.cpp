@@ -26,11 +26,12 @@ void gradient(const BandMatrix& a, const double* x, const double* t, double* dif
 // Marks in `outside` the bounded DoFs with a value outside [lower + margin, upper − margin] (or
 // NaN) at waypoints 1 … n. Scans column by column, all DoFs at once: the rows of a column are
 // contiguous, so the comparisons vectorise.
-void mark_outside(const Eigen::Ref<const Matrix>& positions,
-                  int n,
-                  const JointLimits& limits,
-                  double margin,
-                  std::array<unsigned char, kNumDof>* outside) {
+__attribute__((target_clones("avx512f", "default"))) void mark_outside(
+    const Eigen::Ref<const Matrix>& positions,
+    int n,
+    const JointLimits& limits,
+    double margin,
+    std::array<unsigned char, kNumDof>* outside) {
   double lo[kNumDof], hi[kNumDof];
   for (int d = 0; d < kNumDof; ++d) {
     const bool bounded = limits.bounded[std::size_t(d)];

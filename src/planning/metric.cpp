@@ -212,16 +212,25 @@ void TrajectoryMetric::solve_upper(Eigen::Ref<Matrix> v) const {
   }
 }
 
-void TrajectoryMetric::solve_upper_transposed(Eigen::Ref<Matrix> v) const {
-  const int b = bandwidth_;
-  const Index rows = v.rows(), stride = v.outerStride();
-  double* data = v.data();
-  for (int m = 0; m < num_free_; ++m) {
+namespace {
+
+// Uᵀ x = v in place, column m + 1 of `data` holding row m of the free block; rows are
+// independent, so the row loops vectorise. Compiled for baseline x86-64 and AVX-512 (no FMA
+// contraction, so both round alike).
+__attribute__((target_clones("avx512f", "default"))) void solve_upper_transposed_columns(
+    double* data,
+    Index rows,
+    Index stride,
+    int num_free,
+    int b,
+    const Matrix& upper,
+    const Vector& inverse_diagonal) {
+  for (int m = 0; m < num_free; ++m) {
     double* col = data + Index(m + 1) * stride;
-    const double scale = inverse_diagonal_[m];
+    const double scale = inverse_diagonal[m];
     if (b == 4 && m >= 4) {  // the common case, fused: one pass over the column
-      const double u1 = upper_(1, m - 1), u2 = upper_(2, m - 2), u3 = upper_(3, m - 3),
-                   u4 = upper_(4, m - 4);
+      const double u1 = upper(1, m - 1), u2 = upper(2, m - 2), u3 = upper(3, m - 3),
+                   u4 = upper(4, m - 4);
       const double *o1 = col - stride, *o2 = o1 - stride, *o3 = o2 - stride, *o4 = o3 - stride;
       for (Index r = 0; r < rows; ++r) {
         double x = col[r];
@@ -234,12 +243,19 @@ void TrajectoryMetric::solve_upper_transposed(Eigen::Ref<Matrix> v) const {
       continue;
     }
     for (int k = 1; k <= b && m - k >= 0; ++k) {
-      const double u = upper_(k, m - k);
+      const double u = upper(k, m - k);
       const double* other = data + Index(m + 1 - k) * stride;
       for (Index r = 0; r < rows; ++r) col[r] -= u * other[r];
     }
     for (Index r = 0; r < rows; ++r) col[r] *= scale;
   }
+}
+
+}  // namespace
+
+void TrajectoryMetric::solve_upper_transposed(Eigen::Ref<Matrix> v) const {
+  solve_upper_transposed_columns(v.data(), v.rows(), v.outerStride(), num_free_, bandwidth_, upper_,
+                                 inverse_diagonal_);
 }
 
 void TrajectoryMetric::sample(RandomStream& rng,
