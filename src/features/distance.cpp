@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "../core/detail/fast_exp.hpp"
-#include "../core/detail/simd.hpp"
 
 namespace reachcast {
 namespace {
@@ -37,13 +36,15 @@ struct PairPoints {
 };
 
 // Sums (per pair) and per-waypoint weighted costs of the distance map along the trajectory: the
-// 16 pairs of a waypoint are computed together, without a branch, so the loop vectorises.
-[[gnu::always_inline]] inline void distance_sums(const TrajectoryKinematics& kinematics,
-                                                 const PartnerState* partner,
-                                                 Index partner_stride,
-                                                 const double* weights,
-                                                 double* per_waypoint,
-                                                 double* phi) {
+// 16 pairs of a waypoint are computed together, without a branch, so the loop vectorises;
+// compiled for baseline x86-64 and AVX-512 (no FMA contraction, so both round alike).
+__attribute__((target_clones("avx512f", "default"))) void distance_sums(
+    const TrajectoryKinematics& kinematics,
+    const PartnerState* partner,
+    Index partner_stride,
+    const double* weights,
+    double* per_waypoint,
+    double* phi) {
   const Index n = kinematics.num_waypoints;
   const double dt = kinematics.dt;
   const auto& points = distance_points();
@@ -92,42 +93,6 @@ struct PairPoints {
   for (int k = 0; k < kNumPairs; ++k) phi[k] = sum[k];
 }
 
-using SumsFunction = void (*)(
-    const TrajectoryKinematics&, const PartnerState*, Index, const double*, double*, double*);
-
-// distance_sums for baseline x86-64, AVX and AVX-512 (simd.hpp).
-void sums_baseline(const TrajectoryKinematics& kinematics,
-                   const PartnerState* partner,
-                   Index partner_stride,
-                   const double* weights,
-                   double* per_waypoint,
-                   double* phi) {
-  distance_sums(kinematics, partner, partner_stride, weights, per_waypoint, phi);
-}
-
-#ifdef REACHCAST_SIMD_CLONES
-__attribute__((target("avx"))) void sums_avx(const TrajectoryKinematics& kinematics,
-                                             const PartnerState* partner,
-                                             Index partner_stride,
-                                             const double* weights,
-                                             double* per_waypoint,
-                                             double* phi) {
-  distance_sums(kinematics, partner, partner_stride, weights, per_waypoint, phi);
-}
-
-__attribute__((target("avx512f"))) void sums_avx512(const TrajectoryKinematics& kinematics,
-                                                    const PartnerState* partner,
-                                                    Index partner_stride,
-                                                    const double* weights,
-                                                    double* per_waypoint,
-                                                    double* phi) {
-  distance_sums(kinematics, partner, partner_stride, weights, per_waypoint, phi);
-}
-#else
-constexpr auto sums_avx = sums_baseline;
-constexpr auto sums_avx512 = sums_baseline;
-#endif
-
 }  // namespace
 
 DistanceTerm::DistanceTerm(const FeatureSetOptions&)
@@ -138,13 +103,11 @@ void DistanceTerm::evaluate(const FeatureContext& context,
                             const double* weights,
                             TermWorkspace*,
                             const TermOutput& out) const {
-  static const SumsFunction sums = detail::simd_variant<SumsFunction>(
-      detail::SimdKernel::best, sums_baseline, sums_avx, sums_avx512);
   // A static partner is one state for every waypoint (stride 0).
   const bool forecast = !context.partner_forecast.empty();
   const PartnerState* partner = forecast ? context.partner_forecast.data() : &*context.partner;
-  sums(kinematics, partner, forecast ? 1 : 0, weights, weights ? out.per_waypoint : nullptr,
-       out.phi);
+  distance_sums(kinematics, partner, forecast ? 1 : 0, weights,
+                weights ? out.per_waypoint : nullptr, out.phi);
 }
 
 }  // namespace reachcast
