@@ -180,6 +180,7 @@ GoalSetResult GoalSetProjection::project(Eigen::Ref<Matrix> positions,
   // Stall test: every stall_window steps, the smallest error so far against the one at the
   // previous check.
   double smallest = INFINITY, anchor = INFINITY;
+  double trust = 1.0;  // fraction of the full step the next backtracking starts at
   while (true) {
     if (limit_projection) {
       const JointLimitResult lr = limit_projection->project(positions, *limits, &ws->limits);
@@ -222,12 +223,17 @@ GoalSetResult GoalSetProjection::project(Eigen::Ref<Matrix> positions,
     }
     double alpha = std::min(options_.step_size, options_.max_step / (column_max_ * v_max));
     if (options_.backtracking) {
+      // A step starts at twice the fraction of the full step the previous one was accepted at
+      // (at most the full step), so a run of short steps does not halve down from the full step
+      // every time; while full steps are accepted, every step is the full one.
+      alpha *= trust;
       bool accepted = false;
       for (int k = 0; k <= options_.max_backtracks; ++k, alpha *= 0.5) {
         const Configuration trial = q + (alpha * s) * v;
         forward_kinematics(*model_, trial, &ws->fk);
         if ((ws->fk.point(Point::palm) - goal).norm() < result.goal_error) {
           accepted = true;
+          trust = std::min(1.0, 2.0 * trust * std::ldexp(1.0, -k));
           break;
         }
       }
